@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.22)
+project(eacik VERSION 0.1.0 DESCRIPTION "Real-time bimanual inverse kinematics (EAC-IK)" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(EACIK_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(EACIK_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(EACIK_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(EACIK_WERROR "Treat warnings as errors on eacik's own targets" ${PROJECT_IS_TOP_LEVEL})
+option(EACIK_BUILD_FUZZERS "Build the libFuzzer harness in fuzz/ (Clang only)" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+
+# Warnings for the project's own targets only (never pushed onto users).
+add_library(eacik_warnings INTERFACE)
+target_compile_options(eacik_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${EACIK_WERROR}>:-Werror>)
+
+add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp)
+add_library(eacik::eacik ALIAS eacik)
+target_compile_features(eacik PUBLIC cxx_std_17)
+set_target_properties(eacik PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
+                                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(eacik PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(eacik PUBLIC Eigen3::Eigen urdfdom::urdfdom_model PRIVATE $<BUILD_INTERFACE:eacik_warnings>)
+
+# Common solver instantiations, precompiled once for the project's own tests, examples and
+# benchmarks (not installed: users instantiate the header templates with their own flags).
+file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
+add_library(eacik_instances STATIC ${EACIK_INSTANCE_SOURCES})
+target_link_libraries(eacik_instances PUBLIC eacik PRIVATE eacik_warnings)
+target_compile_definitions(eacik_instances PUBLIC EACIK_EXTERN_TEMPLATES)
+
+# Where the shipped models are, for examples and tests run from the build tree.
+set(EACIK_MODEL_DIR "${PROJECT_SOURCE_DIR}/models" CACHE PATH "Directory of the URDF models used by tests and examples")
+
+if(EACIK_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(EACIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EACIK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(EACIK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+# Installation and the exported package.
+install(TARGETS eacik EXPORT eacikTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/eacik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/eacik/models FILES_MATCHING PATTERN "*.urdf")
+set(EACIK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/eacik)
+install(EXPORT eacikTargets NAMESPACE eacik:: DESTINATION ${EACIK_CMAKE_DIR})
+configure_package_config_file(cmake/eacikConfig.cmake.in ${PROJECT_BINARY_DIR}/eacikConfig.cmake
+                              INSTALL_DESTINATION ${EACIK_CMAKE_DIR}
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/eacikConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/eacikConfig.cmake ${PROJECT_BINARY_DIR}/eacikConfigVersion.cmake
+        DESTINATION ${EACIK_CMAKE_DIR})

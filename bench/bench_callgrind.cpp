@@ -1,0 +1,78 @@
+// Small driver for valgrind --tool=callgrind --collect-atstart=no: runs N periods of one solver
+// (or N kinematics passes) along the Section 4 path, with collection switched on only around the
+// loop, so that instructions / N is the cost of one period.
+//   bench_callgrind eac_paper|eac_recommended|znn|dls|kinematics [N]
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "bench_common.hpp"
+
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define EACIK_BENCH_TOGGLE() CALLGRIND_TOGGLE_COLLECT
+#endif
+#endif
+#ifndef EACIK_BENCH_TOGGLE
+#define EACIK_BENCH_TOGGLE() (void)0
+#endif
+
+namespace {
+
+template <typename Solver>
+int run_solver(const eacik::SolverParams& params, long n) {
+  eacik_bench::PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
+  int bad = 0;
+  EACIK_BENCH_TOGGLE();
+  for (long i = 0; i < n; ++i) {
+    if (run.step() == eacik::StepStatus::RejectedInput) ++bad;
+    if (run.advance()) run.restart();
+  }
+  EACIK_BENCH_TOGGLE();
+  return bad;
+}
+
+int run_kinematics(long n) {
+  const eacik_bench::Scenario& s = eacik_bench::paper_scenario();
+  const eacik::PaperKinematics kin(s.model, s.topo);
+  auto l = kin.make_tip(0), r = kin.make_tip(1);
+  eacik::PaperKinematics::ArmVector q1 = s.start.head<8>(), q2 = s.start.tail<8>();
+  double sum = 0;
+  EACIK_BENCH_TOGGLE();
+  for (long i = 0; i < n; ++i) {
+    const auto& x = s.path[static_cast<std::size_t>(i % eacik_bench::kPathSteps)];
+    q1[0] += 1e-6;
+    kin.compute(x.torso_position, q1, q2, l, r);
+    sum += l.jacobian(0, 0) + r.jacobian(0, 0);
+  }
+  EACIK_BENCH_TOGGLE();
+  return sum == 12345.0 ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s eac_paper|eac_recommended|znn|dls|kinematics [N]\n", argv[0]);
+    return 2;
+  }
+  const long n = argc > 2 ? std::atol(argv[2]) : 2000;
+  const char* mode = argv[1];
+  eacik_bench::paper_scenario();  // set-up outside the measured loop
+  if (std::strcmp(mode, "eac_paper") == 0) {
+    return run_solver<eacik::PaperEacIk>(eacik::SolverParams::paper(), n);
+  }
+  if (std::strcmp(mode, "eac_recommended") == 0) {
+    return run_solver<eacik::PaperEacIk>(eacik::SolverParams::recommended(), n);
+  }
+  if (std::strcmp(mode, "znn") == 0) {
+    return run_solver<eacik::ZnnIk<3, 8>>(eacik::SolverParams::paper(), n);
+  }
+  if (std::strcmp(mode, "dls") == 0) {
+    return run_solver<eacik::DlsIk<3, 8>>(eacik::SolverParams::paper(), n);
+  }
+  if (std::strcmp(mode, "kinematics") == 0) return run_kinematics(n);
+  std::fprintf(stderr, "unknown mode %s\n", mode);
+  return 2;
+}

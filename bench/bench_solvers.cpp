@@ -1,0 +1,128 @@
+// One full step() of EAC-IK and of the stacked baselines on the 22-DOF model along the Section 4
+// path (t advances 1 ms per iteration and wraps at 40 s), and the per-period worst case.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "bench_common.hpp"
+
+namespace {
+
+using eacik_bench::PathRunner;
+
+template <typename Solver>
+void step_along_path(benchmark::State& state, const eacik::SolverParams& params) {
+  PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
+  double substeps = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(run.step());
+    benchmark::DoNotOptimize(run.output().command_position.data());
+    substeps += run.output().diagnostics.substeps;
+    if (run.advance()) {
+      state.PauseTiming();
+      run.restart();
+      state.ResumeTiming();
+    }
+  }
+  // Mean integration sub-steps per period (each costs one or two kinematics evaluations).
+  state.counters["substeps"] = benchmark::Counter(substeps, benchmark::Counter::kAvgIterations);
+}
+
+eacik::SolverParams block_diagonal() {
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.block_diagonal = true;
+  return p;
+}
+
+void BM_EacIkStep_paper(benchmark::State& s) {
+  step_along_path<eacik::PaperEacIk>(s, eacik::SolverParams::paper());
+}
+void BM_EacIkStep_recommended(benchmark::State& s) {
+  step_along_path<eacik::PaperEacIk>(s, eacik::SolverParams::recommended());
+}
+void BM_ZnnStep_paper(benchmark::State& s) {
+  step_along_path<eacik::ZnnIk<3, 8>>(s, eacik::SolverParams::paper());
+}
+void BM_ZnnStep_blockdiag(benchmark::State& s) {
+  step_along_path<eacik::ZnnIk<3, 8>>(s, block_diagonal());
+}
+void BM_DlsStep_paper(benchmark::State& s) {
+  step_along_path<eacik::DlsIk<3, 8>>(s, eacik::SolverParams::paper());
+}
+// Diagnostic, not a target: the paper's parameters with explicit Euler (one evaluation per period
+// instead of PECE's two), to separate the cost of one evaluation from the integrator.
+void BM_EacIkStep_euler(benchmark::State& s) {
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.integrator = eacik::Integrator::Euler;
+  step_along_path<eacik::PaperEacIk>(s, p);
+}
+BENCHMARK(BM_EacIkStep_paper)->Name("BM_EacIkStep/paper22");
+BENCHMARK(BM_EacIkStep_euler)->Name("BM_EacIkStep/paper22_euler");
+BENCHMARK(BM_EacIkStep_recommended)->Name("BM_EacIkStep/recommended");
+BENCHMARK(BM_ZnnStep_paper)->Name("BM_ZnnStep/paper22");
+BENCHMARK(BM_ZnnStep_blockdiag)->Name("BM_ZnnStep/blockdiag");
+BENCHMARK(BM_DlsStep_paper)->Name("BM_DlsStep/paper22");
+
+// Each iteration runs the whole 40 s path (40 000 periods) from the static solve, timing every
+// step() with steady_clock; the counters are percentiles over all periods of all iterations
+// (the clock's own cost, ~20-30 ns, is included).
+template <typename Solver>
+void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
+  PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
+  std::vector<double> ns;
+  double substeps = 0, rank_trigger = 0, error_trigger = 0;
+  ns.reserve(static_cast<std::size_t>(eacik_bench::kPathSteps) * 4);
+  for (auto _ : state) {
+    state.PauseTiming();
+    run.restart();
+    state.ResumeTiming();
+    bool wrapped = false;
+    while (!wrapped) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(run.step());
+      const auto t1 = std::chrono::steady_clock::now();
+      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+      const auto& d = run.output().diagnostics;
+      substeps += d.substeps;
+      // Which condition of step()'s adaptive sub-stepping holds at the start of the period.
+      rank_trigger += std::sqrt(d.min_singular) < params.substep_singular ? 1 : 0;
+      error_trigger += d.eps.maxCoeff() > params.substep_error ? 1 : 0;
+      wrapped = run.advance();
+    }
+  }
+  if (ns.empty()) return;
+  const auto quantile = [&](double q) {
+    const std::size_t k = std::min(ns.size() - 1, static_cast<std::size_t>(q * ns.size()));
+    std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(k), ns.end());
+    return ns[k];
+  };
+  state.counters["p50_ns"] = quantile(0.50);
+  state.counters["p99_ns"] = quantile(0.99);
+  state.counters["p999_ns"] = quantile(0.999);
+  state.counters["max_ns"] = *std::max_element(ns.begin(), ns.end());
+  state.counters["periods"] = static_cast<double>(ns.size());
+  const double n = static_cast<double>(ns.size());
+  state.counters["substeps"] = substeps / n;
+  state.counters["rank_trigger"] = rank_trigger / n;    // sigma_min(N) < substep_singular
+  state.counters["error_trigger"] = error_trigger / n;  // max eps > substep_error
+}
+
+void BM_EacIkWorstCase_paper(benchmark::State& s) {
+  worst_case<eacik::PaperEacIk>(s, eacik::SolverParams::paper());
+}
+void BM_EacIkWorstCase_recommended(benchmark::State& s) {
+  worst_case<eacik::PaperEacIk>(s, eacik::SolverParams::recommended());
+}
+BENCHMARK(BM_EacIkWorstCase_paper)
+    ->Name("BM_EacIkWorstCase/paper22")
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EacIkWorstCase_recommended)
+    ->Name("BM_EacIkWorstCase/recommended")
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Turns a Google Benchmark JSON (aggregates) into results/bench/latest.md, and optionally the
+scaling plot: report.py JSON MD [--callgrind CG.json] [--plot PNG]."""
+import argparse
+import json
+import re
+import sys
+
+TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    med, ctx = {}, data.get("context", {})
+    for b in data["benchmarks"]:
+        agg = b.get("aggregate_name")
+        if agg not in (None, "median"):
+            continue
+        name = b.get("run_name", b["name"])
+        if agg is None and name in med:
+            continue  # prefer the median when both are present
+        scale = TO_NS[b.get("time_unit", "ns")]
+        entry = {"real": b["real_time"] * scale, "cpu": b["cpu_time"] * scale}
+        for k in ("p50_ns", "p99_ns", "p999_ns", "max_ns", "substeps", "rank_trigger",
+                  "error_trigger"):
+            if k in b:
+                entry[k] = b[k]
+        med[name] = entry
+    return med, ctx
+
+
+def fmt(ns):
+    return f"{ns / 1e3:.3f} us" if ns >= 1e3 else f"{ns:.1f} ns"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("json")
+    ap.add_argument("md")
+    ap.add_argument("--callgrind")
+    ap.add_argument("--plot")
+    a = ap.parse_args()
+    med, ctx = load(a.json)
+    t = lambda n: med[n]["real"] if n in med else float("nan")
+    out = ["# eacik benchmarks (medians)", ""]
+    out.append(f"Host: {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs at "
+               f"{ctx.get('mhz_per_cpu', '?')} MHz, load average {ctx.get('load_avg', '?')}, "
+               f"date {ctx.get('date', '?')} (Google Benchmark's own library build: "
+               f"{ctx.get('library_build_type', '?')}; eacik is Release).")
+    out += ["", "| benchmark | median real time | median CPU time |", "|---|---:|---:|"]
+    for name, e in med.items():
+        if name.startswith("BM_Scaling") or name.startswith("BM_EacIkWorstCase"):
+            continue
+        out.append(f"| `{name}` | {fmt(e['real'])} | {fmt(e['cpu'])} |")
+    c = lambda n: med[n]["cpu"] if n in med else float("nan")
+    cg = {}
+    if a.callgrind:
+        with open(a.callgrind) as f:
+            cg = json.load(f)
+    ir = lambda m: cg.get(m, float("nan"))
+    E, R, K = "BM_EacIkStep/paper22", "BM_EacIkStep/recommended", "BM_Kinematics/paper22"
+    Z, D = "BM_ZnnStep/paper22", "BM_KdlTreeIkVelWdls/paper22"
+    # (quantity, real-time value, CPU-time value, callgrind value, target text, test)
+    rows = [
+        ("EAC paper / Kinematics", t(E) / t(K), c(E) / c(K), ir("eac_paper") / ir("kinematics"),
+         "<= 1.5", lambda v: v <= 1.5),
+        ("ZNN stacked / EAC paper", t(Z) / t(E), c(Z) / c(E), ir("znn") / ir("eac_paper"), ">= 2",
+         lambda v: v >= 2),
+        ("KDL wdls + KDL kinematics / EAC paper", t(D) / t(E), c(D) / c(E), float("nan"), ">= 30",
+         lambda v: v >= 30),
+        ("EAC paper median [us]", t(E) / 1e3, c(E) / 1e3, float("nan"), "<= 1", lambda v: v <= 1),
+        ("EAC recommended median [us]", t(R) / 1e3, c(R) / 1e3, float("nan"), "<= 2",
+         lambda v: v <= 2),
+    ]
+    out += ["", "## Targets (judged on CPU time; real time shown too)", "",
+            "| quantity | real time | CPU time | callgrind Ir | target | holds |",
+            "|---|---:|---:|---:|---:|---|"]
+    for q, vr, vc, vi, tgt, ok in rows:
+        vi_s = "-" if vi != vi else f"{vi:.2f}"
+        out.append(f"| {q} | {vr:.2f} | {vc:.2f} | {vi_s} | {tgt} | "
+                   f"{'yes' if ok(vc) else '**no**'} |")
+    out += ["", "## Per-period times along the whole 40 s path (steady_clock per step)", "",
+            "| benchmark | p50 | p99 | p99.9 | max | sub-steps / period | rank trigger | error trigger |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, e in med.items():
+        if "p99_ns" in e:
+            out.append(f"| `{name}` | {fmt(e['p50_ns'])} | {fmt(e['p99_ns'])} | "
+                       f"{fmt(e['p999_ns'])} | {fmt(e['max_ns'])} | {e.get('substeps', 0):.2f} | "
+                       f"{100 * e.get('rank_trigger', 0):.1f} % | {100 * e.get('error_trigger', 0):.1f} % |")
+    scaling = {}
+    for name, e in med.items():
+        m = re.match(r"BM_Scaling(\w+)/(fixed|dynamic)/(\d+)$", name)
+        if m:
+            scaling.setdefault((m.group(1), m.group(2)), {})[int(m.group(3))] = e["real"]
+    if scaling:
+        sizes = sorted({n for v in scaling.values() for n in v})
+        out += ["", "## Scaling (one step, paper parameters; arms of na joints, 3-joint torso)", "",
+                "| series | " + " | ".join(f"na={n}" for n in sizes) + " |",
+                "|---|" + "---:|" * len(sizes)]
+        for (method, kind), v in sorted(scaling.items()):
+            cells = [fmt(v[n]) if n in v else "-" for n in sizes]
+            out.append(f"| {method} {kind} | " + " | ".join(cells) + " |")
+    if cg:
+        out += ["", "## Callgrind (instructions per period, collection only around the loop)", "",
+                "| driver mode | instructions / period |", "|---|---:|"]
+        for mode, ir in cg.items():
+            out.append(f"| {mode} | {ir:,.0f} |")
+    with open(a.md, "w") as f:
+        f.write("\n".join(out) + "\n")
+    if a.plot and scaling:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        styles = {"dynamic": "-o", "fixed": "--s"}
+        for (method, kind), v in sorted(scaling.items()):
+            n = sorted(v)
+            ax.plot(n, [v[k] / 1e3 for k in n], styles[kind],
+                    label=f"{'EAC-IK' if method == 'EacIk' else 'ZNN stacked'}, {kind} size")
+        ax.set_xlabel("joints per arm (na), 3-joint torso")
+        ax.set_ylabel("median time per step [us]")
+        ax.set_xticks(sizes)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        ax.set_title("One step() along a circle, paper parameters (ABM PECE)")
+        fig.tight_layout()
+        fig.savefig(a.plot, dpi=120)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

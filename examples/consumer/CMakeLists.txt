@@ -1,0 +1,7 @@
+# A project outside eacik, built against the installed package.
+cmake_minimum_required(VERSION 3.22)
+project(eacik_consumer LANGUAGES CXX)
+find_package(eacik REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE eacik::eacik)
+target_compile_definitions(consumer PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/humanoid_upper_body_22dof.urdf")

@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<robot name="loop">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="ab" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <joint name="bc" type="continuous"><parent link="b"/><child link="c"/></joint>
+  <joint name="ca" type="continuous"><parent link="c"/><child link="a"/></joint>
+</robot>

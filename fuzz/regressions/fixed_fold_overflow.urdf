@@ -1,0 +1,1 @@
+<robot name="r"><link name="r"/><link name="a"/><link name="b"/><joint name="f" type="fixed"><parent link="r"/><child link="a"/><origin xyz="1e308 0 0"/></joint><joint name="j" type="continuous"><parent link="a"/><child link="b"/><origin xyz="1e308 0 0"/></joint></robot>

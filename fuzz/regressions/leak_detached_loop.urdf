@@ -1,0 +1,1 @@
+<robot name="r"><link name="r"/><link name="c"/><link name="d"/><joint name="cd" type="fixed"><parent link="c"/><child link="d"/></joint><joint name="dc" type="fixed"><parent link="d"/><child link="c"/></joint></robot>

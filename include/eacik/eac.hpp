@@ -1,0 +1,153 @@
+// The pieces of EAC-IK (Liu et al., Biomimetics 2026), each a small free function with the
+// paper's equation number. See docs/solver.md and method.md §1-3 for the restored equations.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace eacik {
+
+/// Below this weighted norm an error counts as zero: its normalized gradient (eq. 18) is taken
+/// as M E / kEpsFloor, which is continuous and equals 0 at E = 0 exactly.
+constexpr double kEpsFloor = 1e-12;
+
+/// Weighted error norm eps = sqrt(E^T M E), M = diag(mp I3, ma I3) (eq. 7, square root restored).
+template <typename Scalar>
+Scalar weighted_norm(const Eigen::Matrix<Scalar, 6, 1>& E, Scalar mp, Scalar ma) {
+  using std::sqrt;
+  return sqrt(mp * E.template head<3>().squaredNorm() + ma * E.template tail<3>().squaredNorm());
+}
+
+/// Softmax competition weights lambda_i = exp(g eps_i) / sum_j exp(g eps_j) (eq. 10), computed
+/// with the largest exponent subtracted so that g*eps up to any finite size stays finite.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> softmax_weights(const Eigen::Matrix<Scalar, 3, 1>& eps, Scalar gamma) {
+  using std::exp;
+  const Eigen::Matrix<Scalar, 3, 1> z = gamma * eps;
+  const Scalar zmax = z.maxCoeff();
+  const Eigen::Matrix<Scalar, 3, 1> e(exp(z[0] - zmax), exp(z[1] - zmax), exp(z[2] - zmax));
+  return e / e.sum();
+}
+
+/// Cost vector V = [lambda_i eps_i] (eq. 9).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> cost_vector(const Eigen::Matrix<Scalar, 3, 1>& lambda,
+                                        const Eigen::Matrix<Scalar, 3, 1>& eps) {
+  return lambda.cwiseProduct(eps);
+}
+
+/// Gradient matrix C_ij = dV_i/deps_j = delta_ij lambda_i + g lambda_i (delta_ij - lambda_j) eps_i
+/// (eq. 17).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 3> cost_gradient(const Eigen::Matrix<Scalar, 3, 1>& lambda,
+                                          const Eigen::Matrix<Scalar, 3, 1>& eps, Scalar gamma) {
+  Eigen::Matrix<Scalar, 3, 3> C;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Scalar delta = i == j ? Scalar(1) : Scalar(0);
+      C(i, j) = delta * lambda[i] + gamma * lambda[i] * (delta - lambda[j]) * eps[i];
+    }
+  }
+  return C;
+}
+
+/// Normalized gradient n = M E / eps of a weighted norm (eq. 18); M E / kEpsFloor below the floor.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> normalized_gradient(const Eigen::Matrix<Scalar, 6, 1>& E, Scalar eps,
+                                                Scalar mp, Scalar ma) {
+  using std::max;
+  const Scalar d = max(eps, Scalar(kEpsFloor));
+  Eigen::Matrix<Scalar, 6, 1> n;
+  n.template head<3>() = (mp / d) * E.template head<3>();
+  n.template tail<3>() = (ma / d) * E.template tail<3>();
+  return n;
+}
+
+/// N_E = [[n1^T, 0], [0, n2^T], [n12^T, -n12^T]] in R^{3x12} (eq. 21), so eps_dot = N_E [E1'; E2'].
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 12> error_map(const Eigen::Matrix<Scalar, 6, 1>& n1,
+                                       const Eigen::Matrix<Scalar, 6, 1>& n2,
+                                       const Eigen::Matrix<Scalar, 6, 1>& n12) {
+  Eigen::Matrix<Scalar, 3, 12> NE = Eigen::Matrix<Scalar, 3, 12>::Zero();
+  NE.template block<1, 6>(0, 0) = n1.transpose();
+  NE.template block<1, 6>(1, 6) = n2.transpose();
+  NE.template block<1, 6>(2, 0) = n12.transpose();
+  NE.template block<1, 6>(2, 6) = -n12.transpose();
+  return NE;
+}
+
+/// Reduced pair of eq. (23): N = C N_E blkdiag(J11, J12) in R^{3 x 2na} and
+/// W = C N_E ([Y1r'; Y2r'] - [J21; J22] thb') in R^3, given a_k = Ykr' - J2k thb' per arm.
+/// Uses the block structure of N_E: no 3x12 or 12x2na matrix is formed.
+template <typename Scalar, typename J1, typename J2, typename NOut>
+void reduced_system(const Eigen::Matrix<Scalar, 3, 3>& C, const Eigen::Matrix<Scalar, 6, 1>& n1,
+                    const Eigen::Matrix<Scalar, 6, 1>& n2, const Eigen::Matrix<Scalar, 6, 1>& n12,
+                    const Eigen::MatrixBase<J1>& J11, const Eigen::MatrixBase<J2>& J12,
+                    const Eigen::Matrix<Scalar, 6, 1>& a1, const Eigen::Matrix<Scalar, 6, 1>& a2,
+                    Eigen::MatrixBase<NOut>& N, Eigen::Matrix<Scalar, 3, 1>& W) {
+  const Eigen::Index na1 = J11.cols(), na2 = J12.cols();
+  // Rows of N_E blkdiag(J11, J12): [n1^T J11, 0], [0, n2^T J12], [n12^T J11, -n12^T J12].
+  for (Eigen::Index c = 0; c < na1; ++c) {
+    const Scalar r1 = n1.dot(J11.col(c)), r3 = n12.dot(J11.col(c));
+    N.col(c) = C.col(0) * r1 + C.col(2) * r3;
+  }
+  for (Eigen::Index c = 0; c < na2; ++c) {
+    const Scalar r2 = n2.dot(J12.col(c)), r3 = -n12.dot(J12.col(c));
+    N.col(na1 + c) = C.col(1) * r2 + C.col(2) * r3;
+  }
+  const Eigen::Matrix<Scalar, 3, 1> ne_a(n1.dot(a1), n2.dot(a2), n12.dot(a1 - a2));
+  W.noalias() = C * ne_a;
+}
+
+/// Smallest eigenvalue of a symmetric positive semi-definite 3x3 matrix (closed form).
+template <typename Scalar>
+Scalar smallest_eigenvalue(const Eigen::Matrix<Scalar, 3, 3>& S) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> es;
+  es.computeDirect(S, Eigen::EigenvaluesOnly);
+  using std::max;
+  return max(es.eigenvalues()[0], Scalar(0));
+}
+
+/// Singular-value-adaptive damping: mu^2 = mu_max^2 (1 - (sigma/sigma_0)^2) below sigma_0, else 0,
+/// with sigma the smallest singular value of the matrix being inverted.
+template <typename Scalar>
+Scalar adaptive_damping(Scalar sigma_min, Scalar sigma_0, Scalar mu_max) {
+  if (!(sigma_min < sigma_0)) return Scalar(0);
+  const Scalar r = sigma_min / sigma_0;
+  return mu_max * mu_max * (Scalar(1) - r * r);
+}
+
+/// Result of reduced_control_law().
+template <typename Scalar>
+struct ReducedSolve {
+  Scalar min_singular = 0;  ///< smallest eigenvalue of N N^T (= sigma_min(N)^2) [-]
+  Scalar damping = 0;       ///< mu^2 added to N N^T [-]
+};
+
+/// Control law (eq. 24) computed as thd = u + N+ (k V + W - N u), N+ = N^T (N N^T + mu^2 I)^-1,
+/// mu from adaptive_damping(sigma_min(N), sigma_0, mu_max): one 3x3 solve, no 2na x 2na matrix.
+template <typename Scalar, typename NMat, typename UVec, typename RateVec>
+ReducedSolve<Scalar> reduced_control_law(const Eigen::MatrixBase<NMat>& N,
+                                         const Eigen::Matrix<Scalar, 3, 1>& V,
+                                         const Eigen::Matrix<Scalar, 3, 1>& W,
+                                         const Eigen::MatrixBase<UVec>& u, Scalar k, Scalar sigma_0,
+                                         Scalar mu_max, Eigen::MatrixBase<RateVec>& rate) {
+  using std::sqrt;
+  ReducedSolve<Scalar> out;
+  Eigen::Matrix<Scalar, 3, 3> NNt;
+  NNt.noalias() = N.lazyProduct(N.transpose());
+  out.min_singular = smallest_eigenvalue<Scalar>(NNt);
+  out.damping = adaptive_damping<Scalar>(sqrt(out.min_singular), sigma_0, mu_max);
+  Eigen::Matrix<Scalar, 3, 1> r = k * V + W;
+  r.noalias() -= N * u;
+  NNt.diagonal().array() += out.damping;
+  const Eigen::Matrix<Scalar, 3, 1> x = NNt.ldlt().solve(r);
+  rate = u;
+  rate.noalias() += N.transpose() * x;
+  return out;
+}
+
+}  // namespace eacik

@@ -1,0 +1,337 @@
+// Forward kinematics and geometric Jacobians of both arms in one pass.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "eacik/errors.hpp"
+#include "eacik/model.hpp"
+#include "eacik/topology.hpp"
+
+namespace eacik {
+
+/// Combined size of two Eigen dimensions (Dynamic if either is).
+constexpr int add_sizes(int a, int b) {
+  return (a == Eigen::Dynamic || b == Eigen::Dynamic) ? Eigen::Dynamic : a + b;
+}
+
+/// Pose and Jacobian of one tool frame, all in the base frame of the topology.
+template <int NQ, typename Scalar = double>
+struct TipState {
+  Eigen::Matrix<Scalar, 3, 1> position = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< tip point [m]
+  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< base_R_tip
+  /// Geometric Jacobian [J2k | J1k] (torso columns first): rows 0-2 the linear velocity of the tip
+  /// point [m/s], rows 3-5 the angular velocity [rad/s], both in the base frame, per unit joint
+  /// rate.
+  Eigen::Matrix<Scalar, 6, NQ> jacobian;
+};
+
+/// Kinematics of a torso with NB joints shared by two arms of NA joints each, on a Model and a
+/// DualArmTopology. Fixed sizes allocate nothing after construction; Eigen::Dynamic allows any
+/// robot (arms may then differ in length). Construction copies what it needs from the model.
+template <int NB, int NA, typename Scalar = double>
+class DualArmKinematics {
+ public:
+  static constexpr int kTorso = NB;                 ///< compile-time torso joints (or Dynamic)
+  static constexpr int kArm = NA;                   ///< compile-time joints per arm (or Dynamic)
+  static constexpr int kChain = add_sizes(NB, NA);  ///< columns of one arm's Jacobian
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using TorsoVector = Eigen::Matrix<Scalar, NB, 1>;  ///< torso joint positions [rad] or [m]
+  using ArmVector = Eigen::Matrix<Scalar, NA, 1>;    ///< one arm's joint positions [rad] or [m]
+  using Tip = TipState<kChain, Scalar>;
+
+  /// Throws ModelError when the topology's joint counts do not match NB / NA.
+  DualArmKinematics(const Model& model, const DualArmTopology& topology);
+
+  int nb() const { return nb_; }                                 ///< torso joints
+  int na(int arm) const { return na_[arm]; }                     ///< joints of arm kLeft or kRight
+  const DualArmTopology& topology() const { return topology_; }  ///< the chains used
+
+  /// A TipState sized for `arm` (allocates for Dynamic sizes: call before the control loop).
+  Tip make_tip(int arm) const;
+
+  /// Poses and Jacobians of both tips at torso position qb and arm positions q_left, q_right.
+  /// Returns false (and leaves the outputs untouched) if a vector or output has the wrong size.
+  bool compute(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
+               Tip& right) const;
+  /// Poses only (Jacobians left untouched); same sizes and return value as compute().
+  bool forward(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
+               Tip& right) const;
+
+  const TorsoVector& torso_lower() const { return torso_lower_; }  ///< position limits [rad]/[m]
+  const TorsoVector& torso_upper() const { return torso_upper_; }  ///< position limits [rad]/[m]
+  const TorsoVector& torso_velocity_limit() const { return torso_vmax_; }        ///< [rad/s]/[m/s]
+  const ArmVector& arm_lower(int arm) const { return arm_lower_[arm]; }          ///< [rad]/[m]
+  const ArmVector& arm_upper(int arm) const { return arm_upper_[arm]; }          ///< [rad]/[m]
+  const ArmVector& arm_velocity_limit(int arm) const { return arm_vmax_[arm]; }  ///< [rad/s]/[m/s]
+  const std::vector<std::string>& torso_names() const { return torso_names_; }   ///< in order
+  const std::vector<std::string>& arm_names(int arm) const {
+    return arm_names_[arm];
+  }  ///< in order
+
+ private:
+  // How a joint moves; axis-aligned revolute joints get a cheaper rotation update.
+  enum class Motion { RotX, RotY, RotZ, RotAxis, Slide };
+  struct Segment {
+    Matrix3 rotation;  // previous chain frame (after its motion) -> this joint frame
+    Vector3 translation;
+    Vector3 axis;  // unit, this joint's frame
+    Motion motion;
+    Scalar sign;  // -1 when an axis-aligned joint points along the negative axis
+  };
+  struct Pose {
+    Matrix3 R;
+    Vector3 p;
+  };
+
+  template <bool kWithJacobian>
+  bool run(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
+           Tip& right) const;
+  // Moves `pose` through segment s at position q; returns the joint axis in the base frame and
+  // writes the joint origin (before motion) to `origin`.
+  static Vector3 advance(const Segment& s, Scalar q, Pose& pose, Vector3& origin);
+  static Segment make_segment(const FrameTransform<double>& placement, const Joint& joint);
+
+  DualArmTopology topology_;
+  int nb_ = 0;
+  std::array<int, 2> na_{{0, 0}};
+  std::vector<Segment> torso_;
+  std::array<std::vector<Segment>, 2> arm_;
+  std::array<Pose, 2> tip_;  // last arm joint frame -> tool frame
+  TorsoVector torso_lower_, torso_upper_, torso_vmax_;
+  std::array<ArmVector, 2> arm_lower_, arm_upper_, arm_vmax_;
+  std::vector<std::string> torso_names_;
+  std::array<std::vector<std::string>, 2> arm_names_;
+};
+
+/// The paper's robot: 3 torso joints, two arms of 8.
+using PaperKinematics = DualArmKinematics<3, 8>;
+/// Any robot, sizes decided at run time.
+using DynamicKinematics = DualArmKinematics<Eigen::Dynamic, Eigen::Dynamic>;
+
+// ---------------------------------------------------------------------------------------------
+
+template <int NB, int NA, typename Scalar>
+typename DualArmKinematics<NB, NA, Scalar>::Segment DualArmKinematics<NB, NA, Scalar>::make_segment(
+    const FrameTransform<double>& placement, const Joint& joint) {
+  Segment s;
+  s.rotation = placement.rotation.cast<Scalar>();
+  s.translation = placement.translation.cast<Scalar>();
+  s.axis = joint.axis.cast<Scalar>();
+  s.sign = Scalar(1);
+  if (joint.type == JointType::Prismatic) {
+    s.motion = Motion::Slide;
+    return s;
+  }
+  s.motion = Motion::RotAxis;
+  const Motion aligned[3] = {Motion::RotX, Motion::RotY, Motion::RotZ};
+  for (int i = 0; i < 3; ++i) {
+    // Exactly aligned only: a tilt of 1e-8 is a real axis and must not be rounded away.
+    if (joint.axis[(i + 1) % 3] == 0.0 && joint.axis[(i + 2) % 3] == 0.0) {
+      s.motion = aligned[i];
+      s.sign = joint.axis[i] > 0 ? Scalar(1) : Scalar(-1);
+    }
+  }
+  return s;
+}
+
+template <int NB, int NA, typename Scalar>
+DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
+                                                     const DualArmTopology& topology)
+    : topology_(topology) {
+  nb_ = topology.nb();
+  na_ = {topology.na(kLeft), topology.na(kRight)};
+  if (NB != Eigen::Dynamic && nb_ != NB) {
+    throw ModelError("kinematics: the topology has " + std::to_string(nb_) +
+                     " torso joints, this instantiation needs " + std::to_string(NB));
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (NA != Eigen::Dynamic && na_[k] != NA) {
+      throw ModelError(std::string("kinematics: the ") + (k == 0 ? "left" : "right") + " arm has " +
+                       std::to_string(na_[k]) + " joints, this instantiation needs " +
+                       std::to_string(NA));
+    }
+  }
+  const int base = model.find_link(topology.base_link);
+  if (base < 0) throw ModelError("kinematics: no base link '" + topology.base_link + "'");
+  const auto is_locked = [&](int j) { return topology.locked.count(j) != 0; };
+
+  // Fold fixed and locked joints into the placement of the next joint used by the chain.
+  // `acc` is the transform from the last chain frame to the current point of the walk.
+  const auto walk = [&](const std::vector<int>& path, FrameTransform<double> acc,
+                        std::vector<Segment>& segments) {
+    for (int j : path) {
+      const Joint& joint = model.joints()[j];
+      acc = acc * joint.placement;
+      if (is_locked(j)) {
+        acc = acc * joint_motion<double>(joint.type, joint.axis, topology.locked.at(j));
+      } else {
+        segments.push_back(make_segment(acc, joint));
+        acc = FrameTransform<double>{};
+      }
+    }
+    return acc;
+  };
+  std::vector<int> shared;
+  model.joint_path(topology.base_link, topology.split_link, shared);
+  // The first joint below the base is placed relative to the base's carrying joint frame.
+  const FrameTransform<double> split_acc =
+      walk(shared, model.links()[base].placement.inverse(), torso_);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<int> own;
+    model.joint_path(topology.split_link, topology.tip_links[k], own);
+    const FrameTransform<double> tip_acc = walk(own, split_acc, arm_[k]);
+    const FrameTransform<double> tip =
+        tip_acc * model.links()[model.find_link(topology.tip_links[k])].placement;
+    tip_[k] = Pose{tip.rotation.cast<Scalar>(), tip.translation.cast<Scalar>()};
+  }
+
+  torso_lower_.resize(nb_);
+  torso_upper_.resize(nb_);
+  torso_vmax_.resize(nb_);
+  for (int i = 0; i < nb_; ++i) {
+    const Joint& j = model.joints()[topology.torso[i]];
+    torso_lower_[i] = Scalar(j.lower);
+    torso_upper_[i] = Scalar(j.upper);
+    torso_vmax_[i] = Scalar(j.velocity_limit);
+    torso_names_.push_back(j.name);
+  }
+  for (int k = 0; k < 2; ++k) {
+    arm_lower_[k].resize(na_[k]);
+    arm_upper_[k].resize(na_[k]);
+    arm_vmax_[k].resize(na_[k]);
+    for (int i = 0; i < na_[k]; ++i) {
+      const Joint& j = model.joints()[topology.arms[k][i]];
+      arm_lower_[k][i] = Scalar(j.lower);
+      arm_upper_[k][i] = Scalar(j.upper);
+      arm_vmax_[k][i] = Scalar(j.velocity_limit);
+      arm_names_[k].push_back(j.name);
+    }
+  }
+}
+
+template <int NB, int NA, typename Scalar>
+typename DualArmKinematics<NB, NA, Scalar>::Tip DualArmKinematics<NB, NA, Scalar>::make_tip(
+    int arm) const {
+  Tip tip;
+  tip.jacobian.setZero(6, nb_ + na_[arm]);
+  return tip;
+}
+
+template <int NB, int NA, typename Scalar>
+typename DualArmKinematics<NB, NA, Scalar>::Vector3 DualArmKinematics<NB, NA, Scalar>::advance(
+    const Segment& s, Scalar q, Pose& pose, Vector3& origin) {
+  pose.p.noalias() += pose.R * s.translation;
+  pose.R = pose.R * s.rotation;
+  origin = pose.p;
+  using std::cos;
+  using std::sin;
+  switch (s.motion) {
+    case Motion::Slide: {
+      const Vector3 axis = pose.R * s.axis;
+      pose.p += axis * q;
+      return axis;
+    }
+    case Motion::RotAxis: {
+      const Vector3 axis = pose.R * s.axis;
+      pose.R = pose.R * Eigen::AngleAxis<Scalar>(q, s.axis).toRotationMatrix();
+      return axis;
+    }
+    default: {
+      // R * Rot_i(sign*q): column i stays, the other two rotate in their plane.
+      const int i = s.motion == Motion::RotX ? 0 : (s.motion == Motion::RotY ? 1 : 2);
+      const int a = (i + 1) % 3, b = (i + 2) % 3;
+      const Scalar c = cos(q), sn = s.sign * sin(q);
+      const Vector3 ca = pose.R.col(a), cb = pose.R.col(b);
+      pose.R.col(a) = c * ca + sn * cb;
+      pose.R.col(b) = c * cb - sn * ca;
+      return s.sign * pose.R.col(i);
+    }
+  }
+}
+
+template <int NB, int NA, typename Scalar>
+template <bool kWithJacobian>
+bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVector& q_left,
+                                            const ArmVector& q_right, Tip& left, Tip& right) const {
+  if (qb.size() != nb_ || q_left.size() != na_[0] || q_right.size() != na_[1]) return false;
+  if (kWithJacobian &&
+      (left.jacobian.cols() != nb_ + na_[0] || right.jacobian.cols() != nb_ + na_[1])) {
+    return false;
+  }
+  // The Jacobian itself is the scratch space: each column first holds the joint axis (angular
+  // rows) and origin (linear rows) in the base frame, until the tip position is known.
+  Pose torso_end{Matrix3::Identity(), Vector3::Zero()};
+  Vector3 origin;
+  std::array<Tip*, 2> out{&left, &right};
+  const std::array<const ArmVector*, 2> q{&q_left, &q_right};
+  for (int k = 0; k < 2; ++k) {
+    auto& J = out[k]->jacobian;
+    Pose pose = torso_end;
+    if (k == 0) {
+      for (int i = 0; i < nb_; ++i) {
+        const Vector3 axis = advance(torso_[i], qb[i], pose, origin);
+        if (kWithJacobian) {
+          J.template block<3, 1>(3, i) = axis;
+          J.template block<3, 1>(0, i) = origin;
+        }
+      }
+      torso_end = pose;
+    } else if (kWithJacobian) {
+      J.leftCols(nb_) = left.jacobian.leftCols(nb_);  // raw torso axes/origins from arm 0
+    }
+    for (int i = 0; i < na_[k]; ++i) {
+      const Vector3 axis = advance(arm_[k][i], (*q[k])[i], pose, origin);
+      if (kWithJacobian) {
+        J.template block<3, 1>(3, nb_ + i) = axis;
+        J.template block<3, 1>(0, nb_ + i) = origin;
+      }
+    }
+    out[k]->position.noalias() = pose.p + pose.R * tip_[k].p;
+    out[k]->rotation.noalias() = pose.R * tip_[k].R;
+  }
+  if (kWithJacobian) {
+    // Second pass: turn raw (axis, origin) columns into geometric columns. Torso columns of arm 1
+    // were copied raw from arm 0 before arm 0 was converted.
+    for (int k = 0; k < 2; ++k) {
+      auto& J = out[k]->jacobian;
+      const Vector3 tip_p = out[k]->position;
+      const auto is_slide = [&](int col) {
+        return col < nb_ ? torso_[col].motion == Motion::Slide
+                         : arm_[k][col - nb_].motion == Motion::Slide;
+      };
+      for (int c = 0; c < nb_ + na_[k]; ++c) {
+        const Vector3 axis = J.template block<3, 1>(3, c);
+        if (is_slide(c)) {
+          J.template block<3, 1>(0, c) = axis;
+          J.template block<3, 1>(3, c).setZero();
+        } else {
+          const Vector3 o = J.template block<3, 1>(0, c);
+          J.template block<3, 1>(0, c) = axis.cross(tip_p - o);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+template <int NB, int NA, typename Scalar>
+bool DualArmKinematics<NB, NA, Scalar>::compute(const TorsoVector& qb, const ArmVector& q_left,
+                                                const ArmVector& q_right, Tip& left,
+                                                Tip& right) const {
+  return run<true>(qb, q_left, q_right, left, right);
+}
+
+template <int NB, int NA, typename Scalar>
+bool DualArmKinematics<NB, NA, Scalar>::forward(const TorsoVector& qb, const ArmVector& q_left,
+                                                const ArmVector& q_right, Tip& left,
+                                                Tip& right) const {
+  return run<false>(qb, q_left, q_right, left, right);
+}
+
+}  // namespace eacik

@@ -1,0 +1,133 @@
+// Solver parameters: defaults are the paper's (Section 4), validate() names any bad field.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "eacik/errors.hpp"
+
+namespace eacik {
+
+/// How the IK joint positions are integrated over one control period.
+enum class Integrator {
+  Euler,                  ///< explicit Euler: one kinematics pass per (sub-)step
+  AdamsBashforthMoulton,  ///< PECE: Adams-Bashforth 5 predictor, Adams-Moulton 5 corrector (2
+                          ///< passes)
+};
+
+/// ZNN activation function Phi applied to the stacked error (method.md §8).
+enum class Activation {
+  Linear,        ///< Phi(e) = e
+  PowerSigmoid,  ///< Zhang's power-sigmoid: e^p for |e| >= 1, a scaled sigmoid inside
+};
+
+/// Damping of the stacked damped-least-squares baseline.
+enum class DampingMode {
+  Constant,  ///< mu = dls_damping
+  Adaptive,  ///< mu^2 = dls_damping^2 (1 - (sigma_min/dls_singular_threshold)^2) below the
+             ///< threshold
+};
+
+/// Every tunable of the solvers. Units: metres, radians, seconds. The error weights make the
+/// weighted norm eps = sqrt(mp |e_p|^2 + ma |e_o|^2) (eq. 7), whose unit is written [w] below.
+struct SolverParams {
+  double position_weight = 1.0;     ///< mp of M = diag(mp I3, ma I3) (eq. 8) [-]
+  double orientation_weight = 0.5;  ///< ma of M (eq. 8) [-]
+  double gamma = 100.0;             ///< competition intensity of the softmax (eq. 10) [1/w]
+  double gain = 150.0;              ///< k of V' = -k V (eq. 24), also the ZNN/DLS gain [1/s]
+  double shaper_damping = 2.0;      ///< xi of the command shaper (eq. 31) [-]
+  double shaper_frequency = 30.0;   ///< omega of the command shaper (eq. 31) [rad/s]
+  double dt = 1e-3;                 ///< control period [s]
+
+  Integrator integrator = Integrator::AdamsBashforthMoulton;  ///< the paper's multistep method
+  int substeps = 1;      ///< integration sub-steps per period, each with fresh kinematics [-]
+  int max_substeps = 1;  ///< > substeps: adaptive, this many in large transients or rank loss
+  double substep_error = 1e-2;     ///< adaptive sub-steps when max eps exceeds this [w]
+  double substep_singular = 0.15;  ///< ... or when sigma_min(N) is below this (EAC-IK only) [-]
+
+  double reduced_singular_threshold = 1e-2;  ///< sigma_0 on sigma_min(N) for damping [-]
+  double reduced_max_damping = 1e-2;         ///< mu_max of the 3x3 solve (N N^T + mu^2 I) [-]
+
+  bool feedforward = false;   ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
+  double arm_damping = 1e-3;  ///< damping of the per-arm J1k+ for u and its projector [-]
+  double posture_gain =
+      0.0;  ///< secondary: k_p (pi/range_i)^2 (q* - q)_i, projected [1/s]; 0 = off
+  double limit_avoidance_gain = 0.0;  ///< secondary: -k_l grad H(q), projected [rad/s]; 0 = off
+
+  double max_joint_speed = std::numeric_limits<double>::infinity();  ///< cap on every joint [rad/s]
+  double degraded_error = 1e-3;  ///< damped 3x3 solve with max eps above this = degraded [w]
+
+  Activation activation = Activation::Linear;    ///< ZNN activation
+  double power_sigmoid_exponent = 3.0;           ///< p of the power-sigmoid (odd, >= 3) [-]
+  double power_sigmoid_slope = 4.0;              ///< xi of the power-sigmoid (> 0) [-]
+  DampingMode dls_mode = DampingMode::Adaptive;  ///< DLS baseline damping
+  double dls_damping = 1e-2;                     ///< DLS mu (constant) or mu_max (adaptive) [-]
+  double dls_singular_threshold = 5e-2;          ///< DLS sigma_0 [m]
+  bool block_diagonal = false;  ///< baselines: solve the two 6 x na blocks apart (torso given)
+
+  /// The paper's settings (Section 4): these defaults.
+  static SolverParams paper() { return SolverParams{}; }
+  /// The configuration this project recommends (docs/solver.md explains each choice).
+  static SolverParams recommended() {
+    SolverParams p;
+    p.integrator = Integrator::Euler;
+    p.feedforward = true;
+    p.max_substeps = 10;
+    p.posture_gain = 2.0;
+    return p;
+  }
+
+  /// Throws ParameterError naming the first bad field and its value.
+  void validate() const {
+    const auto positive = [](const char* name, double v) {
+      if (!(v > 0.0) || !std::isfinite(v)) fail(name, v, "must be positive and finite");
+    };
+    const auto non_negative = [](const char* name, double v) {
+      if (!(v >= 0.0) || !std::isfinite(v)) fail(name, v, "must be non-negative and finite");
+    };
+    positive("position_weight", position_weight);
+    positive("orientation_weight", orientation_weight);
+    positive("gamma", gamma);
+    positive("gain", gain);
+    positive("shaper_damping", shaper_damping);
+    positive("shaper_frequency", shaper_frequency);
+    positive("dt", dt);
+    if (dt > 1.0) fail("dt", dt, "must be at most 1 s");
+    if (substeps < 1 || substeps > 1000) fail("substeps", substeps, "must be in [1, 1000]");
+    if (max_substeps < substeps || max_substeps > 1000) {
+      fail("max_substeps", max_substeps, "must be in [substeps, 1000]");
+    }
+    if (integrator == Integrator::AdamsBashforthMoulton && max_substeps != substeps) {
+      fail(
+          "max_substeps", max_substeps,
+          "must equal substeps with AdamsBashforthMoulton (a multistep method needs a fixed step)");
+    }
+    non_negative("substep_error", substep_error);
+    non_negative("substep_singular", substep_singular);
+    positive("reduced_singular_threshold", reduced_singular_threshold);
+    non_negative("reduced_max_damping", reduced_max_damping);
+    non_negative("arm_damping", arm_damping);
+    non_negative("posture_gain", posture_gain);
+    non_negative("limit_avoidance_gain", limit_avoidance_gain);
+    if (!(max_joint_speed > 0.0)) fail("max_joint_speed", max_joint_speed, "must be positive");
+    non_negative("degraded_error", degraded_error);
+    if (!(power_sigmoid_exponent >= 1.0) || !std::isfinite(power_sigmoid_exponent)) {
+      fail("power_sigmoid_exponent", power_sigmoid_exponent, "must be finite and >= 1");
+    }
+    positive("power_sigmoid_slope", power_sigmoid_slope);
+    non_negative("dls_damping", dls_damping);
+    positive("dls_singular_threshold", dls_singular_threshold);
+  }
+
+ private:
+  [[noreturn]] static void fail(const char* name, double value, const char* why) {
+    std::ostringstream os;
+    os.precision(10);
+    os << "SolverParams::" << name << " = " << value << ": " << why;
+    throw ParameterError(os.str());
+  }
+};
+
+}  // namespace eacik

@@ -1,0 +1,803 @@
+// The real-time dual-arm IK solvers: EAC-IK and the stacked ZNN / DLS baselines, behind one step.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include "eacik/eac.hpp"
+#include "eacik/kinematics.hpp"
+#include "eacik/orientation.hpp"
+#include "eacik/params.hpp"
+#include "eacik/shaper.hpp"
+
+namespace eacik {
+
+/// Which law turns errors into joint rates.
+enum class Method {
+  EacIk,  ///< error-adaptive competition, 3-row reduced system (eq. 24)
+  Znn,    ///< zeroing neural network on the 12-row stacked system (method.md §8)
+  Dls,    ///< damped least squares on the 12-row stacked system
+};
+
+/// Overall outcome of one control period.
+enum class StepStatus : std::uint8_t {
+  Ok,             ///< tracked, no limit active
+  Limited,        ///< a velocity or position limit shaped the command
+  Degraded,       ///< near rank loss with a large error, an orientation singularity, or a
+                  ///< numerical failure: the command is safe but tracking is compromised
+  RejectedInput,  ///< a NaN/inf/invalid input: the previous command is held, nothing integrated
+};
+
+/// Human-readable name of a status ("ok", ...).
+inline const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::Ok:
+      return "ok";
+    case StepStatus::Limited:
+      return "limited";
+    case StepStatus::Degraded:
+      return "degraded";
+    case StepStatus::RejectedInput:
+      return "rejected_input";
+  }
+  return "unknown";
+}
+
+/// Why a step got its status (several may hold).
+struct StepFlags {
+  bool velocity_limited = false;      ///< joint rates scaled down uniformly to the speed limits
+  bool position_limited = false;      ///< a joint rate or command was held at a position limit
+  bool damped = false;                ///< the reduced (or stacked) solve was damped
+  bool orientation_singular = false;  ///< Euler ZYX at pitch = +-pi/2 (orientation rows dropped)
+  bool numerical_failure = false;     ///< a non-finite rate was replaced by zero
+  bool bad_input = false;             ///< the input was rejected (see StepStatus::RejectedInput)
+};
+
+/// Reference for one tool frame at the current period, everything in the base frame.
+template <typename Scalar = double>
+struct PoseReference {
+  Eigen::Matrix<Scalar, 3, 1> position = Eigen::Matrix<Scalar, 3, 1>::Zero();      ///< [m]
+  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< base_R_ref
+  Eigen::Matrix<Scalar, 3, 1> linear_velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();   ///< [m/s]
+  Eigen::Matrix<Scalar, 3, 1> angular_velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< [rad/s]
+};
+
+/// Outcome of DualArmIk::solve_static().
+struct StaticSolveResult {
+  bool converged = false;    ///< both arms within tolerance
+  int iterations = 0;        ///< iterations used
+  double error[2] = {0, 0};  ///< final weighted error norm per arm [w]
+  std::string message;       ///< why it failed (empty when converged)
+};
+
+/// Options of DualArmIk::solve_static().
+struct StaticSolveOptions {
+  double tolerance = 1e-10;  ///< weighted error norm to reach per arm [w]
+  int max_iterations = 500;  ///< Newton iterations at most
+  double damping = 1e-4;     ///< damping of the per-arm least-squares step [-]
+  double max_step = 0.2;     ///< largest joint change per iteration [rad] or [m]
+};
+
+/// Dual-arm IK on a torso of NB joints (given, not solved) and two arms of NA joints each.
+/// One call of step() per control period: it never allocates, never throws and never returns NaN.
+/// NB, NA may be Eigen::Dynamic (any robot, arms may differ); Orientation is RotationVector or
+/// EulerZYX; Scalar is double or float.
+template <int NB, int NA, Method kMethod = Method::EacIk, typename Orientation = RotationVector,
+          typename Scalar = double>
+class DualArmIk {
+ public:
+  using Kinematics = DualArmKinematics<NB, NA, Scalar>;
+  static constexpr int kJoints = add_sizes(NA, NA);  ///< both arms' joints, left then right
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using TorsoVector = typename Kinematics::TorsoVector;   ///< [rad] or [m]
+  using ArmVector = typename Kinematics::ArmVector;       ///< one arm [rad] or [m]
+  using JointVector = Eigen::Matrix<Scalar, kJoints, 1>;  ///< both arms [rad] or [m]
+  using Reference = PoseReference<Scalar>;
+
+  /// Everything the step needs for one period.
+  struct Input {
+    TorsoVector torso_position;          ///< measured or planned theta_b [rad] or [m]
+    TorsoVector torso_velocity;          ///< its rate [rad/s] or [m/s]
+    std::array<Reference, 2> reference;  ///< left and right tool references (base frame)
+    const JointVector* secondary =
+        nullptr;  ///< optional caller's secondary rates, projected [rad/s]
+  };
+
+  /// Diagnostics of the period, evaluated at the IK state at its start.
+  struct Diagnostics {
+    Vector6 e1 = Vector6::Zero();      ///< left pose error E1 = Y1r - Y1 ([m], [rad])
+    Vector6 e2 = Vector6::Zero();      ///< right pose error E2
+    Vector6 e12 = Vector6::Zero();     ///< synchronization error E12 = E1 - E2
+    Vector3 eps = Vector3::Zero();     ///< weighted norms eps1, eps2, eps3 (eq. 7) [w]
+    Vector3 lambda = Vector3::Zero();  ///< competition weights (eq. 10) [-]
+    Vector3 cost = Vector3::Zero();    ///< V (eq. 9) [w]
+    Scalar min_singular = 0;  ///< smallest singular value of N N^T (EAC) or J J^T (DLS) [-]
+    Scalar damping = 0;       ///< mu^2 added in the solve [-]
+    int substeps = 0;         ///< integration sub-steps used this period
+    StepFlags flags;          ///< detail of the status
+  };
+
+  /// The command for the next period and what produced it.
+  struct Output {
+    JointVector command_position;        ///< shaped theta_c, left then right [rad] or [m]
+    JointVector command_velocity;        ///< shaped theta_c' [rad/s] or [m/s]
+    JointVector ik_position;             ///< unshaped IK theta at the end of the period
+    JointVector ik_velocity;             ///< mean IK rate over the period
+    Diagnostics diagnostics;             ///< see Diagnostics
+    StepStatus status = StepStatus::Ok;  ///< see StepStatus
+  };
+
+  /// Builds the kinematics and workspace; throws ModelError / ParameterError. Starts at rest at
+  /// the zero configuration clamped into the joint limits: call reset() with the real one.
+  DualArmIk(const Model& model, const DualArmTopology& topology,
+            const SolverParams& params = SolverParams{});
+
+  /// Restarts at rest at (q_left, q_right); throws ParameterError when a value is outside the
+  /// limits, not finite or of the wrong size. Not for the control loop's hot path.
+  void reset(const ArmVector& q_left, const ArmVector& q_right);
+  /// Sets the posture target q* of the posture secondary objective (both arms, left first).
+  void set_posture(const JointVector& posture);
+
+  /// One control period. Never throws, allocates or returns non-finite values.
+  StepStatus step(const Input& input, Output& output) noexcept;
+
+  /// Brings both arms onto the given poses at torso position qb, from (and into) q_left, q_right.
+  /// Respects position limits. Not real-time (a Newton iteration); never changes the solver state.
+  StaticSolveResult solve_static(const TorsoVector& qb, const Reference& left,
+                                 const Reference& right, ArmVector& q_left, ArmVector& q_right,
+                                 const StaticSolveOptions& options = {}) const;
+
+  /// An Output sized for this solver (allocates for Dynamic sizes: call before the loop).
+  Output make_output() const;
+  /// An Input sized for this solver (allocates for Dynamic sizes: call before the loop).
+  Input make_input() const;
+
+  const Kinematics& kinematics() const { return kin_; }      ///< the arms' kinematics
+  const SolverParams& params() const { return params_; }     ///< validated parameters
+  const JointVector& position() const { return theta_; }     ///< IK state theta [rad] or [m]
+  const JointVector& lower_limit() const { return lower_; }  ///< [rad] or [m]
+  const JointVector& upper_limit() const { return upper_; }  ///< [rad] or [m]
+  const JointVector& speed_limit() const { return vmax_; }   ///< effective [rad/s] or [m/s]
+  int num_joints() const { return n_; }                      ///< both arms' joints
+
+ private:
+  using Tip = typename Kinematics::Tip;
+  using TaskJacobian = Eigen::Matrix<Scalar, 6, Kinematics::kChain>;
+  using ReducedMatrix = Eigen::Matrix<Scalar, 3, kJoints>;
+  using Stacked = Eigen::Matrix<Scalar, 12, kJoints>;
+  using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
+  using Matrix12 = Eigen::Matrix<Scalar, 12, 12>;
+  static constexpr int kHistory = 5;
+
+  // Evaluates the joint rates at IK state `theta`, time offset tau [s] into the period, for an
+  // integration step h [s]; limits applied. Fills `d` (errors, eps, ...) when given.
+  void rates(const JointVector& theta, Scalar tau, Scalar h, const Input& in, JointVector& rate,
+             Diagnostics& d) noexcept;
+  void secondary(const JointVector& theta, const Input& in, JointVector& u) noexcept;
+  void law(const JointVector& u, JointVector& rate, Diagnostics& d) noexcept;
+  void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
+  bool input_valid(const Input& in) const;
+  void hold(Output& out) const;
+  Scalar activation(Scalar e) const;
+
+  Kinematics kin_;
+  SolverParams params_;
+  CommandShaper<Scalar> shaper_;
+  int nb_, na1_, na2_, n_;
+  JointVector lower_, upper_, vmax_, posture_, posture_weight_;
+
+  // State.
+  JointVector theta_, theta_c_, theta_dot_c_;
+  std::array<JointVector, kHistory> history_;  // f_n, f_{n-1}, ... for Adams-Bashforth-Moulton
+  int history_size_ = 0;
+
+  // Workspace (sized at construction).
+  std::array<Tip, 2> tip_;
+  std::array<TaskJacobian, 2> J_;  // task Jacobians in the orientation convention
+  std::array<Vector6, 2> E_, a_;   // errors and a_k = Ykr' - J2k thb'
+  std::array<Eigen::LDLT<Matrix6>, 2> arm_ldlt_;
+  std::array<Vector6, 2> arm_rhs_;
+  TorsoVector qb_, qb_rate_;
+  ArmVector q1_, q2_;
+  JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_;
+  ReducedMatrix N_;
+  // The 12-row stacked system, only in the baselines (it is costly to compile and to hold).
+  struct StackedWork {
+    Stacked S;
+    Eigen::LDLT<Matrix12> ldlt;
+    Eigen::SelfAdjointEigenSolver<Matrix12> eig;
+  };
+  struct NoStackedWork {};
+  std::conditional_t<kMethod == Method::EacIk, NoStackedWork, StackedWork> stacked_;
+  bool singular_ = false;
+};
+
+/// EAC-IK on a torso of NB joints and two arms of NA.
+template <int NB, int NA, typename Orientation = RotationVector, typename Scalar = double>
+using EacIk = DualArmIk<NB, NA, Method::EacIk, Orientation, Scalar>;
+/// ZNN baseline.
+template <int NB, int NA, typename Orientation = RotationVector, typename Scalar = double>
+using ZnnIk = DualArmIk<NB, NA, Method::Znn, Orientation, Scalar>;
+/// Damped-least-squares baseline.
+template <int NB, int NA, typename Orientation = RotationVector, typename Scalar = double>
+using DlsIk = DualArmIk<NB, NA, Method::Dls, Orientation, Scalar>;
+/// EAC-IK for the paper's robot (nb = 3, na = 8).
+using PaperEacIk = EacIk<3, 8>;
+/// EAC-IK for any robot, sizes at run time.
+using DynamicEacIk = EacIk<Eigen::Dynamic, Eigen::Dynamic>;
+
+// ---------------------------------------------------------------------------------------------
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
+                                                           const DualArmTopology& topology,
+                                                           const SolverParams& params)
+    : kin_(model, topology),
+      params_((params.validate(), params)),
+      shaper_(Scalar(params.shaper_damping), Scalar(params.shaper_frequency), Scalar(params.dt)) {
+  nb_ = kin_.nb();
+  na1_ = kin_.na(0);
+  na2_ = kin_.na(1);
+  n_ = na1_ + na2_;
+  if (NA != Eigen::Dynamic && na1_ != na2_) throw ModelError("solver: arms differ in length");
+  const auto stack = [&](const ArmVector& l, const ArmVector& r) {
+    JointVector v(n_);
+    v << l, r;
+    return v;
+  };
+  lower_ = stack(kin_.arm_lower(0), kin_.arm_lower(1));
+  upper_ = stack(kin_.arm_upper(0), kin_.arm_upper(1));
+  vmax_ = stack(kin_.arm_velocity_limit(0), kin_.arm_velocity_limit(1));
+  vmax_ = vmax_.cwiseMin(Scalar(params_.max_joint_speed));
+  posture_.resize(n_);
+  posture_weight_.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    const bool bounded = std::isfinite(double(lower_[i])) && std::isfinite(double(upper_[i]));
+    posture_[i] = bounded ? Scalar(0.5) * (lower_[i] + upper_[i]) : Scalar(0);
+    // Range weighting (pi / range)^2: a short-range joint must not take up the null-space
+    // motion and run into its limits; a continuous joint counts as a range of 2 pi.
+    const Scalar range = bounded ? upper_[i] - lower_[i] : Scalar(2 * M_PI);
+    posture_weight_[i] = range > Scalar(0) ? Scalar(M_PI * M_PI) / (range * range) : Scalar(0);
+  }
+  for (int k = 0; k < 2; ++k) {
+    tip_[k] = kin_.make_tip(k);
+    J_[k] = tip_[k].jacobian;
+    E_[k].setZero();
+    a_[k].setZero();
+    arm_rhs_[k].setZero();
+    arm_ldlt_[k].compute(Matrix6::Identity());
+  }
+  qb_.setZero(nb_);
+  qb_rate_.setZero(nb_);
+  q1_.setZero(na1_);
+  q2_.setZero(na2_);
+  for (JointVector* v : {&u_, &z_, &rate_, &rate2_, &theta_pred_, &f_star_, &theta_start_}) {
+    v->setZero(n_);
+  }
+  for (auto& h : history_) h.setZero(n_);
+  N_.setZero(3, n_);
+  if constexpr (kMethod != Method::EacIk) {
+    stacked_.S.setZero(12, n_);
+    stacked_.ldlt.compute(Matrix12::Identity());
+    stacked_.eig.compute(Matrix12::Identity(), Eigen::EigenvaluesOnly);
+  }
+  theta_ = JointVector::Zero(n_).cwiseMax(lower_).cwiseMin(upper_);
+  theta_c_ = theta_;
+  theta_dot_c_.setZero(n_);
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reset(const ArmVector& q_left,
+                                                            const ArmVector& q_right) {
+  if (q_left.size() != na1_ || q_right.size() != na2_) {
+    throw ParameterError("reset: expected " + std::to_string(na1_) + " + " + std::to_string(na2_) +
+                         " joint positions, got " + std::to_string(q_left.size()) + " + " +
+                         std::to_string(q_right.size()));
+  }
+  JointVector q(n_);
+  q << q_left, q_right;
+  for (int i = 0; i < n_; ++i) {
+    const std::string name = i < na1_ ? kin_.arm_names(0)[i] : kin_.arm_names(1)[i - na1_];
+    if (!std::isfinite(double(q[i])) || q[i] < lower_[i] || q[i] > upper_[i]) {
+      throw ParameterError("reset: joint '" + name + "' position " + std::to_string(double(q[i])) +
+                           " is not finite or outside [" + std::to_string(double(lower_[i])) +
+                           ", " + std::to_string(double(upper_[i])) + "]");
+    }
+  }
+  theta_ = q;
+  theta_c_ = q;
+  theta_dot_c_.setZero();
+  history_size_ = 0;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::set_posture(const JointVector& posture) {
+  if (posture.size() != n_ || !posture.allFinite()) {
+    throw ParameterError("set_posture: expected " + std::to_string(n_) + " finite values");
+  }
+  posture_ = posture;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+typename DualArmIk<NB, NA, kMethod, Orientation, Scalar>::Output
+DualArmIk<NB, NA, kMethod, Orientation, Scalar>::make_output() const {
+  Output out;
+  out.command_position = theta_c_;
+  out.command_velocity = theta_dot_c_;
+  out.ik_position = theta_;
+  out.ik_velocity.setZero(n_);
+  return out;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+typename DualArmIk<NB, NA, kMethod, Orientation, Scalar>::Input
+DualArmIk<NB, NA, kMethod, Orientation, Scalar>::make_input() const {
+  Input in;
+  in.torso_position.setZero(nb_);
+  in.torso_velocity.setZero(nb_);
+  return in;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& in) const {
+  if (in.torso_position.size() != nb_ || in.torso_velocity.size() != nb_) return false;
+  if (!in.torso_position.allFinite() || !in.torso_velocity.allFinite()) return false;
+  for (const Reference& r : in.reference) {
+    if (!r.position.allFinite() || !r.rotation.allFinite() || !r.linear_velocity.allFinite() ||
+        !r.angular_velocity.allFinite()) {
+      return false;
+    }
+    const Matrix3 RtR = r.rotation.transpose() * r.rotation;
+    if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > Scalar(1e-6)) return false;
+    if (r.rotation.determinant() < Scalar(0)) return false;
+  }
+  if (in.secondary && (in.secondary->size() != n_ || !in.secondary->allFinite())) return false;
+  return true;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::hold(Output& out) const {
+  out.command_position = theta_c_;
+  out.command_velocity.setZero(n_);
+  out.ik_position = theta_;
+  out.ik_velocity.setZero(n_);
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+Scalar DualArmIk<NB, NA, kMethod, Orientation, Scalar>::activation(Scalar e) const {
+  if (params_.activation == Activation::Linear) return e;
+  using std::abs;
+  using std::exp;
+  using std::pow;
+  const Scalar p = Scalar(params_.power_sigmoid_exponent);
+  if (abs(e) >= Scalar(1)) return (e < 0 ? Scalar(-1) : Scalar(1)) * pow(abs(e), p);
+  const Scalar x = Scalar(params_.power_sigmoid_slope);
+  return (Scalar(1) + exp(-x)) / (Scalar(1) - exp(-x)) * (Scalar(1) - exp(-x * e)) /
+         (Scalar(1) + exp(-x * e));
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVector& theta,
+                                                                const Input& in,
+                                                                JointVector& u) noexcept {
+  u.setZero();
+  const bool objective =
+      params_.posture_gain > 0 || params_.limit_avoidance_gain > 0 || in.secondary != nullptr;
+  if (!params_.feedforward && !objective) return;
+  const Scalar lambda2 = Scalar(params_.arm_damping * params_.arm_damping);
+  const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
+  for (int k = 0; k < 2; ++k) {
+    const auto J1 = J_[k].rightCols(size[k]);
+    Matrix6 A;
+    A.noalias() = J1 * J1.transpose();
+    A.diagonal().array() += lambda2;
+    arm_ldlt_[k].compute(A);
+  }
+  if (objective) {
+    // Secondary objectives, then projected through each arm's task null space (I - J1k+ J1k):
+    // N's own null space holds hand motions (method.md §9), so unprojected they move the hands.
+    z_.setZero();
+    if (params_.posture_gain > 0) {
+      z_.noalias() += Scalar(params_.posture_gain) * posture_weight_.cwiseProduct(posture_ - theta);
+    }
+    if (params_.limit_avoidance_gain > 0) {
+      for (int i = 0; i < n_; ++i) {
+        const Scalar range = upper_[i] - lower_[i];
+        if (std::isfinite(double(range)) && range > Scalar(0)) {
+          const Scalar mid = Scalar(0.5) * (upper_[i] + lower_[i]);
+          // -grad of H = sum ((q - mid) / range)^2
+          z_[i] -=
+              Scalar(params_.limit_avoidance_gain) * Scalar(2) * (theta[i] - mid) / (range * range);
+        }
+      }
+    }
+    if (in.secondary) z_ += *in.secondary;
+    for (int k = 0; k < 2; ++k) {
+      const auto J1 = J_[k].rightCols(size[k]);
+      auto zk = z_.segment(offset[k], size[k]);
+      arm_rhs_[k].noalias() = J1 * zk;
+      arm_rhs_[k] = arm_ldlt_[k].solve(arm_rhs_[k]);
+      zk.noalias() -= J1.transpose() * arm_rhs_[k];
+    }
+    u += z_;
+  }
+  if (params_.feedforward) {
+    // Per-arm reference feedforward blkdiag(J11+, J12+)(Yr' - J2 thb') (damped).
+    for (int k = 0; k < 2; ++k) {
+      const auto J1 = J_[k].rightCols(size[k]);
+      arm_rhs_[k] = arm_ldlt_[k].solve(a_[k]);
+      u.segment(offset[k], size[k]).noalias() += J1.transpose() * arm_rhs_[k];
+    }
+  }
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, JointVector& rate,
+                                                          Diagnostics& d) noexcept {
+  const Scalar k = Scalar(params_.gain);
+  const auto J11 = J_[0].rightCols(na1_);
+  const auto J12 = J_[1].rightCols(na2_);
+  if constexpr (kMethod == Method::EacIk) {
+    const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
+    const Scalar gamma = Scalar(params_.gamma);
+    const Matrix3 C = cost_gradient<Scalar>(d.lambda, d.eps, gamma);         // eq. (17)
+    const Vector6 n1 = normalized_gradient<Scalar>(d.e1, d.eps[0], mp, ma);  // eq. (18)
+    const Vector6 n2 = normalized_gradient<Scalar>(d.e2, d.eps[1], mp, ma);
+    const Vector6 n12 = normalized_gradient<Scalar>(d.e12, d.eps[2], mp, ma);
+    Vector3 W;
+    reduced_system<Scalar>(C, n1, n2, n12, J11, J12, a_[0], a_[1], N_, W);  // eq. (23)
+    const ReducedSolve<Scalar> solve = reduced_control_law<Scalar>(         // eq. (24)
+        N_, d.cost, W, u, k, Scalar(params_.reduced_singular_threshold),
+        Scalar(params_.reduced_max_damping), rate);
+    d.min_singular = solve.min_singular;
+    d.damping = solve.damping;
+    d.flags.damped = d.flags.damped || solve.damping > Scalar(0);
+  } else {
+    // Stacked 12-row system blkdiag(J11, J12) thd = [a1 + k Phi(E1); a2 + k Phi(E2)].
+    Eigen::Matrix<Scalar, 12, 1> rhs;
+    for (int i = 0; i < 6; ++i) {
+      rhs[i] = a_[0][i] + k * activation(E_[0][i]);
+      rhs[6 + i] = a_[1][i] + k * activation(E_[1][i]);
+    }
+    Scalar mu2 = 0;
+    if (params_.block_diagonal) {
+      // The torso is given, so the stacked matrix is block diagonal: two 6 x na solves.
+      const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
+      rate = u;
+      for (int kk = 0; kk < 2; ++kk) {
+        const auto J1 = J_[kk].rightCols(size[kk]);
+        Matrix6 A;
+        A.noalias() = J1 * J1.transpose();
+        if constexpr (kMethod == Method::Dls) {
+          Scalar m2 = Scalar(params_.dls_damping * params_.dls_damping);
+          if (params_.dls_mode == DampingMode::Adaptive) {
+            Eigen::SelfAdjointEigenSolver<Matrix6> es(A, Eigen::EigenvaluesOnly);
+            using std::max;
+            using std::sqrt;
+            const Scalar smin = max(es.eigenvalues()[0], Scalar(0));
+            d.min_singular = kk == 0 ? smin : std::min(d.min_singular, smin);
+            m2 = adaptive_damping<Scalar>(sqrt(smin), Scalar(params_.dls_singular_threshold),
+                                          Scalar(params_.dls_damping));
+          }
+          A.diagonal().array() += m2;
+          mu2 = std::max(mu2, m2);
+        }
+        Vector6 rk = rhs.template segment<6>(6 * kk);
+        rk.noalias() -= J1 * u.segment(offset[kk], size[kk]);
+        rate.segment(offset[kk], size[kk]).noalias() += J1.transpose() * A.ldlt().solve(rk);
+      }
+    } else {
+      Stacked& S = stacked_.S;
+      S.setZero();
+      S.block(0, 0, 6, na1_) = J11;
+      S.block(6, na1_, 6, na2_) = J12;
+      Matrix12 A;
+      A.noalias() = S * S.transpose();
+      if constexpr (kMethod == Method::Dls) {
+        mu2 = Scalar(params_.dls_damping * params_.dls_damping);
+        if (params_.dls_mode == DampingMode::Adaptive) {
+          stacked_.eig.compute(A, Eigen::EigenvaluesOnly);
+          using std::max;
+          using std::sqrt;
+          const Scalar smin = max(stacked_.eig.eigenvalues()[0], Scalar(0));
+          d.min_singular = smin;
+          mu2 = adaptive_damping<Scalar>(sqrt(smin), Scalar(params_.dls_singular_threshold),
+                                         Scalar(params_.dls_damping));
+        }
+        A.diagonal().array() += mu2;
+      }
+      rhs.noalias() -= S * u;
+      stacked_.ldlt.compute(A);
+      rate = u;
+      rate.noalias() += S.transpose() * stacked_.ldlt.solve(rhs);
+    }
+    d.damping = mu2;
+    d.flags.damped = d.flags.damped || mu2 > Scalar(0);
+  }
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVector& theta,
+                                                                   Scalar h, JointVector& rate,
+                                                                   StepFlags& f) const {
+  // Per joint: no rate that would cross a position limit within this step.
+  for (int i = 0; i < n_; ++i) {
+    const Scalar hi = (upper_[i] - theta[i]) / h, lo = (lower_[i] - theta[i]) / h;
+    if (rate[i] > hi) {
+      rate[i] = std::max(hi, Scalar(0));
+      f.position_limited = true;
+    } else if (rate[i] < lo) {
+      rate[i] = std::min(lo, Scalar(0));
+      f.position_limited = true;
+    }
+  }
+  // Uniform scaling to the speed limits keeps the direction of the joint motion.
+  Scalar scale = 1;
+  for (int i = 0; i < n_; ++i) {
+    const Scalar r = std::abs(rate[i]);
+    if (r > vmax_[i]) scale = std::min(scale, vmax_[i] / r);
+  }
+  if (scale < Scalar(1)) {
+    rate *= scale;
+    f.velocity_limited = true;
+  }
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& theta, Scalar tau,
+                                                            Scalar h, const Input& in,
+                                                            JointVector& rate,
+                                                            Diagnostics& d) noexcept {
+  qb_ = in.torso_position + tau * in.torso_velocity;
+  q1_ = theta.head(na1_);
+  q2_ = theta.tail(na2_);
+  kin_.compute(qb_, q1_, q2_, tip_[0], tip_[1]);
+  singular_ = false;
+  const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
+  for (int k = 0; k < 2; ++k) {
+    const Reference& r = in.reference[k];
+    // References move on with their own velocity inside the period (first order).
+    const Vector3 p_ref = r.position + tau * r.linear_velocity;
+    const Matrix3 R_ref =
+        tau == Scalar(0) ? r.rotation
+                         : Matrix3(so3_exp<Scalar>(Vector3(tau * r.angular_velocity)) * r.rotation);
+    E_[k] = pose_error<Orientation, Scalar>(p_ref, R_ref, tip_[k].position, tip_[k].rotation);
+    J_[k] = tip_[k].jacobian;
+    Vector3 rate_o = Vector3::Zero();
+    const bool ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]) &&
+                    Orientation::template reference_rate<Scalar>(R_ref, r.angular_velocity, rate_o);
+    if (!ok) {
+      // Orientation rows unusable at the Euler singularity: track position only, say so.
+      singular_ = true;
+      J_[k].template bottomRows<3>().setZero();
+      E_[k].template tail<3>().setZero();
+      rate_o.setZero();
+    }
+    a_[k].template head<3>() = r.linear_velocity;
+    a_[k].template tail<3>() = rate_o;
+    a_[k].noalias() -= J_[k].leftCols(nb_) * in.torso_velocity;
+  }
+  d.e1 = E_[0];
+  d.e2 = E_[1];
+  d.e12 = E_[0] - E_[1];
+  d.eps = Vector3(weighted_norm<Scalar>(d.e1, mp, ma), weighted_norm<Scalar>(d.e2, mp, ma),
+                  weighted_norm<Scalar>(d.e12, mp, ma));
+  d.lambda = softmax_weights<Scalar>(d.eps, Scalar(params_.gamma));  // eq. (10)
+  d.cost = cost_vector<Scalar>(d.lambda, d.eps);                     // eq. (9)
+  d.flags.orientation_singular = d.flags.orientation_singular || singular_;
+  secondary(theta, in, u_);
+  law(u_, rate, d);
+  if (!rate.allFinite()) {
+    rate.setZero();
+    d.flags.numerical_failure = true;
+  }
+  apply_limits(theta, h, rate, d.flags);
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in,
+                                                                 Output& out) noexcept {
+  Diagnostics& d = out.diagnostics;
+  d = Diagnostics{};
+  if (out.command_position.size() != n_ || out.command_velocity.size() != n_ ||
+      out.ik_position.size() != n_ || out.ik_velocity.size() != n_) {
+    // An Output of the wrong size cannot be written without allocating.
+    d.flags.bad_input = true;
+    out.status = StepStatus::RejectedInput;
+    return out.status;
+  }
+  if (!input_valid(in)) {
+    d.flags.bad_input = true;
+    hold(out);
+    out.status = StepStatus::RejectedInput;
+    return out.status;
+  }
+  const Scalar dt = Scalar(params_.dt);
+  theta_start_ = theta_;
+  // First evaluation at the start of the period: the diagnostics of the step.
+  int m = params_.substeps;
+  Scalar h = dt / Scalar(m);
+  rates(theta_, Scalar(0), h, in, rate_, d);
+  // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): sub-steps.
+  const bool near_rank_loss =
+      kMethod == Method::EacIk && std::sqrt(double(d.min_singular)) < params_.substep_singular;
+  if (params_.max_substeps > m &&
+      (d.eps.maxCoeff() > Scalar(params_.substep_error) || near_rank_loss)) {
+    // Large transient or rank loss: more sub-steps (capped), with the rate re-limited for them.
+    m = params_.max_substeps;
+    h = dt / Scalar(m);
+    apply_limits(theta_, h, rate_, d.flags);
+  }
+  d.substeps = m;
+  Diagnostics scratch;
+  for (int s = 0; s < m; ++s) {
+    const Scalar tau = Scalar(s) * h;
+    if (s > 0) rates(theta_, tau, h, in, rate_, scratch);
+    if (params_.integrator == Integrator::Euler) {
+      theta_ += h * rate_;
+    } else {
+      // PECE: Adams-Bashforth predictor, fresh evaluation, Adams-Moulton corrector (orders up
+      // to 5, lower while the history fills).
+      static constexpr Scalar kAb[5][5] = {
+          {1, 0, 0, 0, 0},
+          {Scalar(3) / 2, Scalar(-1) / 2, 0, 0, 0},
+          {Scalar(23) / 12, Scalar(-16) / 12, Scalar(5) / 12, 0, 0},
+          {Scalar(55) / 24, Scalar(-59) / 24, Scalar(37) / 24, Scalar(-9) / 24, 0},
+          {Scalar(1901) / 720, Scalar(-2774) / 720, Scalar(2616) / 720, Scalar(-1274) / 720,
+           Scalar(251) / 720}};
+      static constexpr Scalar kAm[5][5] = {
+          {1, 0, 0, 0, 0},
+          {Scalar(1) / 2, Scalar(1) / 2, 0, 0, 0},
+          {Scalar(5) / 12, Scalar(8) / 12, Scalar(-1) / 12, 0, 0},
+          {Scalar(9) / 24, Scalar(19) / 24, Scalar(-5) / 24, Scalar(1) / 24, 0},
+          {Scalar(251) / 720, Scalar(646) / 720, Scalar(-264) / 720, Scalar(106) / 720,
+           Scalar(-19) / 720}};
+      // Shift the history and put f_n in front.
+      for (int i = kHistory - 1; i > 0; --i) history_[i].swap(history_[i - 1]);
+      history_[0] = rate_;
+      history_size_ = std::min(history_size_ + 1, kHistory);
+      const int p = history_size_;
+      f_star_ = theta_;  // predicted theta, reusing the buffer
+      for (int j = 0; j < p; ++j) f_star_.noalias() += (h * kAb[p - 1][j]) * history_[j];
+      f_star_ = f_star_.cwiseMax(lower_).cwiseMin(upper_);
+      rates(f_star_, tau + h, h, in, rate2_, scratch);
+      const int q = std::min(p + 1, kHistory);
+      theta_pred_ = theta_;
+      theta_pred_.noalias() += (h * kAm[q - 1][0]) * rate2_;
+      for (int j = 1; j < q; ++j) theta_pred_.noalias() += (h * kAm[q - 1][j]) * history_[j - 1];
+      // The corrector combines limited rates with weights of both signs: keep the step itself
+      // inside the speed limits (uniformly) and the result inside the position limits.
+      rate_ = (theta_pred_ - theta_) / h;
+      apply_limits(theta_, h, rate_, d.flags);
+      theta_ += h * rate_;
+    }
+    theta_ = theta_.cwiseMax(lower_).cwiseMin(upper_);
+  }
+  // The shaper (eq. 36) follows the IK's theta, moving linearly over the period.
+  out.ik_velocity = (theta_ - theta_start_) / dt;
+  for (int i = 0; i < n_; ++i) {
+    shaper_.advance(theta_c_[i], theta_dot_c_[i], theta_start_[i], out.ik_velocity[i]);
+    // Commands obey the limits too: the shaper's zero can overshoot.
+    if (theta_c_[i] > upper_[i] || theta_c_[i] < lower_[i]) {
+      theta_c_[i] = std::min(std::max(theta_c_[i], lower_[i]), upper_[i]);
+      theta_dot_c_[i] = 0;
+      d.flags.position_limited = true;
+    }
+    if (std::abs(theta_dot_c_[i]) > vmax_[i]) {
+      theta_dot_c_[i] = theta_dot_c_[i] > 0 ? vmax_[i] : -vmax_[i];
+      d.flags.velocity_limited = true;
+    }
+  }
+  if (!theta_c_.allFinite() || !theta_dot_c_.allFinite() || !theta_.allFinite()) {
+    // Cannot happen with finite inputs; kept so that no NaN ever leaves the solver.
+    if (!theta_.allFinite()) theta_ = theta_start_;
+    if (!theta_c_.allFinite()) theta_c_ = theta_;
+    theta_dot_c_.setZero();
+    out.ik_velocity.setZero();
+    d.flags.numerical_failure = true;
+  }
+  out.ik_position = theta_;
+  out.command_position = theta_c_;
+  out.command_velocity = theta_dot_c_;
+  const bool degraded = d.flags.orientation_singular || d.flags.numerical_failure ||
+                        (d.flags.damped && d.eps.maxCoeff() > Scalar(params_.degraded_error));
+  if (degraded) {
+    out.status = StepStatus::Degraded;
+  } else if (d.flags.velocity_limited || d.flags.position_limited) {
+    out.status = StepStatus::Limited;
+  } else {
+    out.status = StepStatus::Ok;
+  }
+  return out.status;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
+    const TorsoVector& qb, const Reference& left, const Reference& right, ArmVector& q_left,
+    ArmVector& q_right, const StaticSolveOptions& options) const {
+  StaticSolveResult result;
+  if (qb.size() != nb_ || q_left.size() != na1_ || q_right.size() != na2_ || !qb.allFinite() ||
+      !q_left.allFinite() || !q_right.allFinite()) {
+    result.message = "solve_static: wrong size or non-finite torso or arm positions";
+    return result;
+  }
+  Input in = make_input();
+  in.torso_position = qb;
+  in.reference = {left, right};
+  if (!input_valid(in)) {
+    result.message = "solve_static: non-finite or non-orthonormal reference";
+    return result;
+  }
+  Tip tl = kin_.make_tip(0), tr = kin_.make_tip(1);
+  const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
+  std::array<ArmVector*, 2> q{&q_left, &q_right};
+  const std::array<int, 2> offset{0, na1_};
+  for (int k = 0; k < 2; ++k) {
+    *q[k] = q[k]->cwiseMax(lower_.segment(offset[k], q[k]->size()))
+                .cwiseMin(upper_.segment(offset[k], q[k]->size()));
+  }
+  for (int it = 0; it <= options.max_iterations; ++it) {
+    kin_.compute(qb, q_left, q_right, tl, tr);
+    bool done = true;
+    for (int k = 0; k < 2; ++k) {
+      Tip& t = k == 0 ? tl : tr;
+      const Reference& r = in.reference[k];
+      // Rotation-vector error for the Newton step, whatever the solver's convention.
+      const Vector6 E =
+          pose_error<RotationVector, Scalar>(r.position, r.rotation, t.position, t.rotation);
+      result.error[k] = double(weighted_norm<Scalar>(E, mp, ma));
+      if (result.error[k] > options.tolerance) done = false;
+      if (it == options.max_iterations) continue;
+      const auto J1 = t.jacobian.rightCols(q[k]->size());
+      Matrix6 A = J1 * J1.transpose();
+      A.diagonal().array() += Scalar(options.damping * options.damping);
+      ArmVector dq = J1.transpose() * A.ldlt().solve(E);
+      const Scalar biggest = dq.cwiseAbs().maxCoeff();
+      if (biggest > Scalar(options.max_step)) dq *= Scalar(options.max_step) / biggest;
+      *q[k] = (*q[k] + dq)
+                  .cwiseMax(lower_.segment(offset[k], q[k]->size()))
+                  .cwiseMin(upper_.segment(offset[k], q[k]->size()));
+    }
+    result.iterations = it;
+    if (done) {
+      result.converged = true;
+      return result;
+    }
+  }
+  result.message = "solve_static: did not converge in " + std::to_string(options.max_iterations) +
+                   " iterations (left error " + std::to_string(result.error[0]) + ", right error " +
+                   std::to_string(result.error[1]) +
+                   "): pose out of reach, or blocked by joint limits";
+  return result;
+}
+
+}  // namespace eacik
+
+#ifdef EACIK_EXTERN_TEMPLATES
+// The project's own targets link these instantiations precompiled (src/instances/), which
+// keeps their build time down; users' code instantiates what it uses, with its own flags.
+namespace eacik {
+extern template class DualArmIk<3, 8, Method::EacIk, RotationVector, double>;
+extern template class DualArmIk<3, 8, Method::EacIk, EulerZYX, double>;
+extern template class DualArmIk<3, 8, Method::Znn, RotationVector, double>;
+extern template class DualArmIk<3, 8, Method::Dls, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::EacIk, RotationVector,
+                                double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::EacIk, EulerZYX, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::Znn, RotationVector,
+                                double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::Dls, RotationVector,
+                                double>;
+}  // namespace eacik
+#endif

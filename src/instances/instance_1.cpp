@@ -1,0 +1,6 @@
+// Precompiled solver instantiation for the project's own tests, examples and benchmarks.
+#include "eacik/solver.hpp"
+
+namespace eacik {
+template class DualArmIk<3, 8, Method::EacIk, RotationVector, double>;
+}  // namespace eacik

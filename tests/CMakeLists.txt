@@ -1,0 +1,101 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl QUIET)
+include(GoogleTest)
+
+# One executable per file; `LABELS` lets `ctest -L` pick groups.
+function(eacik_add_test name)
+  cmake_parse_arguments(ARG "NO_INSTANCES" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_NO_INSTANCES)
+    target_link_libraries(${name} PRIVATE eacik::eacik)
+  else()
+    target_link_libraries(${name} PRIVATE eacik_instances)
+  endif()
+  target_link_libraries(${name} PRIVATE eacik_warnings GTest::gtest_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
+                                           EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+eacik_add_test(test_urdf SOURCES test_urdf.cpp)
+eacik_add_test(test_topology SOURCES test_topology.cpp)
+eacik_add_test(test_kinematics SOURCES test_kinematics.cpp)
+eacik_add_test(test_orientation SOURCES test_orientation.cpp)
+eacik_add_test(test_eac_pieces SOURCES test_eac_pieces.cpp)
+eacik_add_test(test_solver SOURCES test_solver.cpp)
+eacik_add_test(test_baselines SOURCES test_baselines.cpp)
+eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
+eacik_add_test(test_no_alloc NO_INSTANCES SOURCES test_no_alloc.cpp no_alloc_dynamic.cpp no_alloc_euler.cpp
+               no_alloc_znn.cpp no_alloc_dls.cpp)
+
+if(orocos_kdl_FOUND)
+  eacik_add_test(test_kdl SOURCES test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+else()
+  message(WARNING "Orocos KDL not found: the KDL cross-check test is not built "
+                  "(install liborocos-kdl-dev, as scripts/setup.sh does)")
+endif()
+
+# The consumer project, configured and built against the installed package.
+add_test(NAME consumer_project
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                 -DBUILD_TYPE=$<CONFIG>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(consumer_project PROPERTIES TIMEOUT 600)
+
+# Reproduction programs (examples/, docs/results.md): short runs, then their CSV files checked.
+if(TARGET paper_simulation)
+  set(repro_dir ${PROJECT_BINARY_DIR}/repro_test)
+  set(repro_table "method,e1p,e1a,e2p,e2a,eps3,runtime_ms")
+  set(repro_drift "${repro_table},rel_p_max,rel_p_mean,rel_a_max,rel_a_mean")
+  set(repro_series "t,p1r_x,p1r_y,p1r_z,p1_x,p1_y,p1_z,p2r_x,p2r_y,p2r_z,p2_x,p2_y,p2_z")
+  string(APPEND repro_series ",e1p,e1a,e2p,e2a,eps3,rel_p,rel_a")
+  foreach(j RANGE 1 16)
+    string(APPEND repro_series ",q${j}")
+  endforeach()
+  add_test(NAME repro_paper_simulation
+           COMMAND paper_simulation --duration 2 --repeats 1 --out ${repro_dir}/paper_simulation)
+  add_test(NAME repro_noise_sweep COMMAND noise_sweep --duration 1 --out ${repro_dir})
+  add_test(NAME repro_gamma_sweep COMMAND gamma_sweep --duration 1 --out ${repro_dir})
+  add_test(NAME repro_circle_tracking
+           COMMAND circle_tracking --duration 2 --repeats 1 --out ${repro_dir}/circle_tracking)
+  add_test(NAME repro_square_transport
+           COMMAND square_transport --duration 2 --repeats 1 --out ${repro_dir}/square_transport)
+  foreach(p paper_simulation noise_sweep gamma_sweep circle_tracking square_transport)
+    set_tests_properties(repro_${p} PROPERTIES TIMEOUT 300 FIXTURES_SETUP repro_${p})
+  endforeach()
+  # The bound: after 2 s of Section 4 at SNR 55 dB the recommended EAC-IK sits near 3e-4 m at
+  # theta_c (40 s: 3.1e-4); the injected noise alone is ~1e-3 m per channel and eac_paper's floor
+  # is ~2e-3 m, so 1e-3 m fails if the feedforward or the timing convention breaks.
+  set(repro_checks
+      "paper_simulation/table1.csv|${repro_table}|4|eac_recommended|e1p|1e-3|paper_simulation"
+      "paper_simulation/table1_theta.csv|${repro_table}|4||||paper_simulation"
+      "paper_simulation/series_eac_recommended.csv|${repro_series}|100||||paper_simulation"
+      "noise_sweep.csv|snr,method,e1p,e1a,e2p,e2a,eps3|15||||noise_sweep"
+      "gamma_sweep.csv|gamma,method,e1p,e1a,e2p,e2a,eps3|15||||gamma_sweep"
+      "circle_tracking/table2.csv|${repro_table}|4||||circle_tracking"
+      "square_transport/table.csv|${repro_drift}|4||||square_transport")
+  set(i 0)
+  foreach(check IN LISTS repro_checks)
+    string(REPLACE "|" ";" c "${check}")
+    list(GET c 0 file)
+    list(GET c 1 header)
+    list(GET c 2 rows)
+    list(GET c 3 row)
+    list(GET c 4 column)
+    list(GET c 5 bound)
+    list(GET c 6 fixture)
+    set(extra)
+    if(row)
+      set(extra -DROW=${row} -DCOLUMN=${column} -DBOUND=${bound})
+    endif()
+    math(EXPR i "${i} + 1")
+    add_test(NAME repro_check_${i}
+             COMMAND ${CMAKE_COMMAND} -DCSV=${repro_dir}/${file} "-DHEADER=${header}"
+                     -DMIN_ROWS=${rows} ${extra} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
+    set_tests_properties(repro_check_${i} PROPERTIES FIXTURES_REQUIRED repro_${fixture})
+  endforeach()
+endif()

@@ -1,0 +1,64 @@
+// Shared by the no-allocation tests: runs 10^4 steps of a solver with allocation checks armed.
+#pragma once
+
+// Eigen allocates with malloc, not operator new: its own check (an eigen_assert, which NDEBUG
+// would compile out) is what catches a dynamic-size temporary. Both are armed here.
+#undef NDEBUG
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "solver_fixture.hpp"
+
+namespace eacik_test {
+
+/// Counts global operator new calls (defined in test_no_alloc.cpp).
+extern std::atomic<long> g_allocations;
+
+template <typename S>
+void expect_no_allocation() {
+  const auto& robot = eacik_test::PaperRobot::get();
+  for (eacik::SolverParams p : {eacik::SolverParams::paper(), eacik::SolverParams::recommended()}) {
+    p.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
+    S ik(robot.model, robot.topo, p);
+    const typename S::JointVector posture = eacik::paper::comfort_posture();
+    typename S::ArmVector q1 = posture.head(8), q2 = posture.tail(8);
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(0.0, qb, qbd);
+    const auto res = ik.solve_static(
+        typename S::TorsoVector(qb), eacik::paper::to_pose_reference(eacik::paper::section4(0, 0)),
+        eacik::paper::to_pose_reference(eacik::paper::section4(1, 0)), q1, q2);
+    ASSERT_TRUE(res.converged) << res.message;
+    ik.reset(q1, q2);
+    auto in = ik.make_input();
+    auto out = ik.make_output();
+    typename S::JointVector user = S::JointVector::Constant(16, 0.01);
+    in.secondary = &user;
+    eacik::paper::ReferenceNoise noise(eacik::paper::section4, 10.0, 1e-3, 35.0, 7);
+    std::vector<eacik::PoseReference<double>> refs(2 * 10000);
+    std::vector<Eigen::Vector3d> torso_q(10000), torso_qd(10000);
+    for (int i = 0; i < 10000; ++i) {
+      eacik::paper::torso(i * 1e-3, torso_q[i], torso_qd[i]);
+      for (int k = 0; k < 2; ++k) {
+        auto r = eacik::paper::section4(k, i * 1e-3);
+        noise.apply(k, r);
+        refs[2 * i + k] = eacik::paper::to_pose_reference(r);
+      }
+    }
+    const long before = g_allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int i = 0; i < 10000; ++i) {
+      in.torso_position = torso_q[i];
+      in.torso_velocity = torso_qd[i];
+      in.reference[0] = refs[2 * i];
+      in.reference[1] = refs[2 * i + 1];
+      ik.step(in, out);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10^4 steps";
+    EXPECT_TRUE(out.command_position.allFinite());
+  }
+}
+
+}  // namespace eacik_test

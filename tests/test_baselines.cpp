@@ -1,0 +1,110 @@
+// The ZNN and damped-least-squares baselines behind the same step interface.
+#include <gtest/gtest.h>
+
+#include <iomanip>
+#include <iostream>
+
+#include "solver_fixture.hpp"
+
+namespace {
+
+using eacik::SolverParams;
+using eacik::StepStatus;
+
+template <typename S>
+typename S::Input tracking_input(const S& ik, double t) {
+  auto in = ik.make_input();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(t, qb, qbd);
+  in.torso_position = qb;
+  in.torso_velocity = qbd;
+  for (int k = 0; k < 2; ++k) {
+    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+  }
+  return in;
+}
+
+// With the torso given, blkdiag(J11, J12)+ = blkdiag(J11+, J12+): solving the two blocks apart
+// gives the same rates as the 12-row stacked solve.
+TEST(Baselines, BlockDiagonalSolveEqualsTheStackedOne) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  for (const auto mode : {eacik::DampingMode::Constant, eacik::DampingMode::Adaptive}) {
+    SolverParams p;
+    p.integrator = eacik::Integrator::Euler;
+    p.dls_mode = mode;
+    SolverParams pb = p;
+    pb.block_diagonal = true;
+    eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, p), znn_b(robot.model, robot.topo, pb);
+    eacik::DlsIk<3, 8> dls(robot.model, robot.topo, p), dls_b(robot.model, robot.topo, pb);
+    const eacik::ZnnIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
+    for (auto* s : {&znn, &znn_b}) s->reset(q0.head<8>(), q0.tail<8>());
+    for (auto* s : {&dls, &dls_b}) s->reset(q0.head<8>(), q0.tail<8>());
+    auto a = znn.make_output(), b = znn_b.make_output();
+    auto c = dls.make_output(), d = dls_b.make_output();
+    const auto in = tracking_input(znn, 0.3);
+    const auto in_dls = tracking_input(dls, 0.3);
+    znn.step(in, a);
+    znn_b.step(in, b);
+    EXPECT_MAT_NEAR(a.ik_velocity, b.ik_velocity, 1e-9);
+    dls.step(in_dls, c);
+    dls_b.step(in_dls, d);
+    if (mode == eacik::DampingMode::Constant) {
+      EXPECT_MAT_NEAR(c.ik_velocity, d.ik_velocity, 1e-9);
+    }
+    EXPECT_TRUE(c.ik_velocity.allFinite() && d.ik_velocity.allFinite());
+  }
+}
+
+// The ZNN law makes the stacked error obey E' = -k E: after one Euler step from a configuration
+// with a small error and static references, each arm's error shrinks by about (1 - k dt).
+TEST(Baselines, ZnnContractsTheStackedError) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  SolverParams p;
+  p.integrator = eacik::Integrator::Euler;
+  eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, p);
+  const eacik::ZnnIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
+  znn.reset(q0.head<8>(), q0.tail<8>());
+  const auto& kin = znn.kinematics();
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  auto in = znn.make_input();
+  kin.forward(in.torso_position, q0.head<8>(), q0.tail<8>(), tl, tr);
+  in.reference[0].position = tl.position + Eigen::Vector3d(1e-4, 0, 0);
+  in.reference[0].rotation = tl.rotation;
+  in.reference[1].position = tr.position;
+  in.reference[1].rotation = eacik::so3_exp<double>(Eigen::Vector3d(0, 1e-4, 0)) * tr.rotation;
+  auto out = znn.make_output();
+  znn.step(in, out);  // error measured at the start
+  const double e0 = out.diagnostics.eps[0], f0 = out.diagnostics.eps[1];
+  znn.step(in, out);  // ... and after one step
+  EXPECT_NEAR(out.diagnostics.eps[0] / e0, 1 - p.gain * p.dt, 0.01);
+  EXPECT_NEAR(out.diagnostics.eps[1] / f0, 1 - p.gain * p.dt, 0.01);
+}
+
+TEST(Baselines, TrackTheSection4PathWithinTheLimits) {
+  const eacik::ZnnIk<3, 8>::JointVector posture = eacik::paper::comfort_posture();
+  SolverParams power = SolverParams::paper();
+  power.activation = eacik::Activation::PowerSigmoid;
+  const auto znn = eacik_test::run_path<eacik::ZnnIk<3, 8>>(
+      SolverParams::paper(), eacik::paper::section4, 10.0, nullptr, &posture);
+  const auto znn_ps = eacik_test::run_path<eacik::ZnnIk<3, 8>>(power, eacik::paper::section4, 10.0,
+                                                               nullptr, &posture);
+  const auto dls = eacik_test::run_path<eacik::DlsIk<3, 8>>(
+      SolverParams::paper(), eacik::paper::section4, 10.0, nullptr, &posture);
+  const Eigen::VectorXd dyn_posture = posture;
+  const auto dyn = eacik_test::run_path<eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>>(
+      SolverParams::paper(), eacik::paper::section4, 10.0, nullptr, &dyn_posture);
+  for (const auto* m : {&znn, &znn_ps, &dls, &dyn}) {
+    EXPECT_TRUE(m->finite);
+    EXPECT_LE(m->max_speed_ratio, 1.0 + 1e-12);
+    EXPECT_LE(m->max_position_violation, 0.0);
+    // Noise-free, 10 s: the stacked methods track to well below a millimetre.
+    EXPECT_LT(m->e1p, 1e-3);
+    EXPECT_LT(m->e2p, 1e-3);
+  }
+  std::cout << std::scientific << std::setprecision(2)
+            << "[ figures  ] Section 4, 10 s, no noise, at theta_c: ZNN e1p " << znn.e1p << " eps3 "
+            << znn.eps3 << "; ZNN power-sigmoid e1p " << znn_ps.e1p << "; DLS e1p " << dls.e1p
+            << " eps3 " << dls.eps3 << "\n";
+}
+
+}  // namespace

@@ -1,0 +1,285 @@
+// The pieces of EAC-IK one by one: softmax (eq. 10), C (eq. 17), normalized gradients (eq. 18),
+// the reduced pair N, W (eq. 23), the control law (eq. 24), the command shaper (eq. 31-36), and
+// parameter validation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+Vector3d cost_of(const Vector3d& eps, double gamma) {
+  return eacik::cost_vector<double>(eacik::softmax_weights<double>(eps, gamma), eps);
+}
+
+TEST(Softmax, SumsToOneAndStaysFiniteForHugeArguments) {
+  for (double g_eps : {0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e6, 1e300}) {
+    const Vector3d eps(1.0, 0.5, 0.0);
+    const Vector3d l = eacik::softmax_weights<double>(eps, g_eps);
+    EXPECT_TRUE(l.allFinite()) << g_eps;
+    EXPECT_NEAR(l.sum(), 1.0, 1e-15) << g_eps;
+    EXPECT_GE(l.minCoeff(), 0.0);
+  }
+  // The largest error wins as gamma grows.
+  const Vector3d l = eacik::softmax_weights<double>(Vector3d(0.01, 0.03, 0.02), 1e4);
+  EXPECT_NEAR(l[1], 1.0, 1e-12);
+  // Matches the naive formula where that is finite.
+  const Vector3d eps(0.01, 0.02, 0.005);
+  const Vector3d e(std::exp(100 * eps[0]), std::exp(100 * eps[1]), std::exp(100 * eps[2]));
+  EXPECT_MAT_NEAR(eacik::softmax_weights<double>(eps, 100.0), Vector3d(e / e.sum()), 1e-15);
+}
+
+TEST(CostGradient, MatchesFiniteDifferencesOfV) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 0.05);
+  for (double gamma : {1.0, 100.0, 1000.0}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vector3d eps(u(rng), u(rng), u(rng));
+      const Matrix3d C =
+          eacik::cost_gradient<double>(eacik::softmax_weights<double>(eps, gamma), eps, gamma);
+      Matrix3d fd;
+      const double h = 1e-7;
+      for (int j = 0; j < 3; ++j) {
+        Vector3d a = eps, b = eps;
+        a[j] += h;
+        b[j] -= h;
+        fd.col(j) = (cost_of(a, gamma) - cost_of(b, gamma)) / (2 * h);
+      }
+      EXPECT_MAT_NEAR(C, fd, 1e-6 * std::max(1.0, gamma * 0.05));
+    }
+  }
+}
+
+TEST(NormalizedGradient, IsTheDerivativeOfTheWeightedNorm) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n;
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector6d E, dE;
+    for (int i = 0; i < 6; ++i) {
+      E[i] = 0.01 * n(rng);
+      dE[i] = n(rng);
+    }
+    const double eps = eacik::weighted_norm<double>(E, 1.0, 0.5);
+    const Vector6d g = eacik::normalized_gradient<double>(E, eps, 1.0, 0.5);
+    const double h = 1e-8;
+    const double fd = (eacik::weighted_norm<double>(Vector6d(E + h * dE), 1.0, 0.5) -
+                       eacik::weighted_norm<double>(Vector6d(E - h * dE), 1.0, 0.5)) /
+                      (2 * h);
+    EXPECT_NEAR(g.dot(dE), fd, 1e-6);
+  }
+}
+
+TEST(NormalizedGradient, IsZeroAtZeroErrorAndContinuousNearIt) {
+  const Vector6d zero = Vector6d::Zero();
+  EXPECT_MAT_NEAR(eacik::normalized_gradient<double>(zero, 0.0, 1.0, 0.5), zero, 0.0);
+  Vector6d tiny = Vector6d::Zero();
+  tiny[0] = 1e-14;  // below the floor: M E / floor, small
+  const Vector6d g = eacik::normalized_gradient<double>(
+      tiny, eacik::weighted_norm<double>(tiny, 1.0, 0.5), 1.0, 0.5);
+  EXPECT_TRUE(g.allFinite());
+  EXPECT_LE(g.norm(), 1.0);
+}
+
+TEST(ReducedSystem, EqualsTheExplicitProductWithNE) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> n;
+  const auto rnd = [&](auto m) {
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+    return m;
+  };
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix3d C = rnd(Matrix3d());
+    const Vector6d n1 = rnd(Vector6d()), n2 = rnd(Vector6d()), n12 = rnd(Vector6d());
+    const Vector6d a1 = rnd(Vector6d()), a2 = rnd(Vector6d());
+    const Eigen::Matrix<double, 6, 8> J11 = rnd(Eigen::Matrix<double, 6, 8>());
+    const Eigen::Matrix<double, 6, 8> J12 = rnd(Eigen::Matrix<double, 6, 8>());
+    Eigen::Matrix<double, 3, 16> N;
+    Vector3d W;
+    eacik::reduced_system<double>(C, n1, n2, n12, J11, J12, a1, a2, N, W);
+    Eigen::Matrix<double, 12, 16> blk = Eigen::Matrix<double, 12, 16>::Zero();
+    blk.topLeftCorner<6, 8>() = J11;
+    blk.bottomRightCorner<6, 8>() = J12;
+    Eigen::Matrix<double, 12, 1> a;
+    a << a1, a2;
+    const Eigen::Matrix<double, 3, 12> NE = eacik::error_map<double>(n1, n2, n12);
+    EXPECT_MAT_NEAR(N, (C * NE * blk).eval(), 1e-12);
+    EXPECT_MAT_NEAR(W, (C * NE * a).eval(), 1e-12);
+  }
+}
+
+TEST(ControlLaw, SolvesTheReducedSystemAndKeepsNullSpaceInputOutOfIt) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, 3, 16> N;
+    for (int i = 0; i < N.size(); ++i) N.data()[i] = n(rng);
+    const Vector3d V(0.01, 0.02, 0.003), W(n(rng), n(rng), n(rng));
+    Eigen::Matrix<double, 16, 1> u, rate, rate2;
+    for (int i = 0; i < 16; ++i) u[i] = n(rng);
+    const auto s = eacik::reduced_control_law<double>(N, V, W, u, 150.0, 1e-2, 1e-2, rate);
+    ASSERT_EQ(s.damping, 0.0) << "well-conditioned N must not be damped";
+    EXPECT_MAT_NEAR((N * rate).eval(), (150.0 * V + W).eval(), 1e-10);
+    // Null-space motion: u + v with N v = 0 gives the same N thd.
+    const Eigen::FullPivLU<Eigen::Matrix<double, 3, 16>> lu(N);
+    const Eigen::MatrixXd K = lu.kernel();
+    ASSERT_EQ(K.cols(), 13);
+    Eigen::Matrix<double, 16, 1> v = K * Eigen::VectorXd::Random(13);
+    const Eigen::Matrix<double, 16, 1> uv = u + v;
+    eacik::reduced_control_law<double>(N, V, W, uv, 150.0, 1e-2, 1e-2, rate2);
+    EXPECT_MAT_NEAR((N * rate2).eval(), (N * rate).eval(), 1e-10);
+    // ... and the null-space component of the rate follows u (Theorem 1, last part).
+    EXPECT_MAT_NEAR((rate2 - rate).eval(), v, 1e-9);
+  }
+}
+
+TEST(ControlLaw, SurvivesRankLossAndZeroError) {
+  Eigen::Matrix<double, 3, 16> N = Eigen::Matrix<double, 3, 16>::Random();
+  N.row(2) = N.row(0) - N.row(1);  // E1 || E2 makes rows dependent
+  Eigen::Matrix<double, 16, 1> u = Eigen::Matrix<double, 16, 1>::Zero(), rate;
+  auto s = eacik::reduced_control_law<double>(N, Vector3d(0.01, 0.01, 0.02), Vector3d::Zero(), u,
+                                              150.0, 1e-2, 1e-2, rate);
+  EXPECT_TRUE(rate.allFinite());
+  EXPECT_GT(s.damping, 0.0);
+  EXPECT_LT(s.min_singular, 1e-12);
+  // Zero error: N = 0, V = W = 0 -> the rate is u.
+  N.setZero();
+  u.setConstant(0.1);
+  s = eacik::reduced_control_law<double>(N, Vector3d::Zero(), Vector3d::Zero(), u, 150.0, 1e-2,
+                                         1e-2, rate);
+  EXPECT_MAT_NEAR(rate, u, 0.0);
+  EXPECT_NEAR(s.damping, 1e-4, 1e-18);
+}
+
+TEST(AdaptiveDamping, ZeroAboveThresholdAndMaximalAtRankLoss) {
+  EXPECT_EQ(eacik::adaptive_damping(0.02, 0.01, 0.01), 0.0);
+  EXPECT_NEAR(eacik::adaptive_damping(0.0, 0.01, 0.01), 1e-4, 1e-18);
+  EXPECT_NEAR(eacik::adaptive_damping(0.005, 0.01, 0.01), 0.75e-4, 1e-18);
+}
+
+// ---- Command shaper -------------------------------------------------------------------------
+
+// Closed-form response of G(s) to a unit ramp r(t) = t (overdamped, xi > 1).
+double ramp_response(double t, double xi, double w) {
+  if (t <= 0) return 0;
+  const double r = w * std::sqrt(xi * xi - 1);
+  const double p1 = -xi * w + r, p2 = -xi * w - r;
+  // Y = G(s)/s^2: residues at the poles, plus t (G(0) = 1) and no constant (1 - G has a double
+  // zero at s = 0).
+  const double A = (w * w + 2 * xi * w * p1) / (p1 * p1 * (p1 - p2));
+  const double B = (w * w + 2 * xi * w * p2) / (p2 * p2 * (p2 - p1));
+  return t + A * (std::exp(p1 * t) - 1) + B * (std::exp(p2 * t) - 1);
+}
+
+TEST(Shaper, StepResponseMatchesTheClosedForm) {
+  const double xi = 2, w = 30, dt = 1e-3;
+  const eacik::CommandShaper<double> shaper(xi, w, dt);
+  double x1 = 0, x2 = 0;
+  // Unit step in theta over the first period (theta moves linearly 0 -> 1), then held.
+  // The slow pole is at -xi w + w sqrt(xi^2 - 1) = -8.04 1/s: 2 s settle it to ~1e-7.
+  double peak = 0;
+  for (int n = 1; n <= 2000; ++n) {
+    const double theta0 = n == 1 ? 0.0 : 1.0, rate = n == 1 ? 1.0 / dt : 0.0;
+    shaper.advance(x1, x2, theta0, rate);
+    const double t = n * dt;
+    const double expected = (ramp_response(t, xi, w) - ramp_response(t - dt, xi, w)) / dt;
+    ASSERT_NEAR(x1, expected, 1e-10) << "n = " << n;
+    peak = std::max(peak, x1);
+  }
+  EXPECT_NEAR(x1, 1.0, 1e-6);  // DC gain 1
+  // The numerator zero makes it overshoot (4.8 % for xi = 2, w = 30): why the shaped commands are
+  // clamped to the joint limits.
+  EXPECT_GT(peak, 1.04);
+  EXPECT_LT(peak, 1.06);
+}
+
+TEST(Shaper, UnitDcGainAndNoSteadyLagOnARamp) {
+  const eacik::CommandShaper<double> shaper(2.0, 30.0, 1e-3);
+  double x1 = 0, x2 = 0;
+  for (int n = 0; n < 6000; ++n) shaper.advance(x1, x2, 0.7, 0.0);  // slow pole: 8.04 1/s
+  EXPECT_NEAR(x1, 0.7, 1e-12);
+  EXPECT_NEAR(x2, 0.0, 1e-10);  // [rad/s]: rounding of 6000 steps through omega^2 = 900
+  // Ramp theta = 0.2 + 0.5 t: after the transient, theta_c = theta and theta_c' = 0.5.
+  x1 = 0.2;
+  x2 = 0.0;
+  double theta = 0.2;
+  for (int n = 0; n < 6000; ++n) {
+    shaper.advance(x1, x2, theta, 0.5);
+    theta += 0.5e-3;
+  }
+  EXPECT_NEAR(x1, theta, 1e-10);
+  EXPECT_NEAR(x2, 0.5, 1e-10);
+}
+
+TEST(Shaper, SinusoidGainMatchesTheTransferFunction) {
+  const double xi = 2, w = 30, dt = 1e-3;
+  const eacik::CommandShaper<double> shaper(xi, w, dt);
+  for (double omega : {1.0, 10.0, 30.0, 100.0, 300.0}) {
+    double x1 = 0, x2 = 0, peak = 0;
+    const int n_total = static_cast<int>(std::ceil((20.0 + 20 * 2 * M_PI / omega) / dt));
+    for (int n = 0; n < n_total; ++n) {
+      const double t0 = n * dt, t1 = t0 + dt;
+      // The input moves linearly between samples, as the IK's theta does.
+      shaper.advance(x1, x2, std::sin(omega * t0),
+                     (std::sin(omega * t1) - std::sin(omega * t0)) / dt);
+      if (t1 > 10.0) peak = std::max(peak, std::abs(x1));
+    }
+    // Sampling at 1 kHz sees the peak to within 1 - cos(omega dt / 2); the piecewise-linear input
+    // has the gain sinc-like factor of linear interpolation, (omega dt)^2 / 12 to first order.
+    const double tol = 1e-4 + 0.25 * (omega * dt) * (omega * dt);
+    EXPECT_NEAR(peak, shaper.gain(omega), tol * shaper.gain(omega) + 1e-6) << "omega " << omega;
+  }
+  EXPECT_NEAR(shaper.gain(0.0), 1.0, 1e-15);
+}
+
+// ---- Parameters -----------------------------------------------------------------------------
+
+void expect_invalid(const eacik::SolverParams& p, const std::string& needle) {
+  try {
+    p.validate();
+    ADD_FAILURE() << "expected ParameterError naming " << needle;
+  } catch (const eacik::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Params, DefaultsAreThePapersAndValid) {
+  const eacik::SolverParams p;
+  EXPECT_EQ(p.position_weight, 1.0);
+  EXPECT_EQ(p.orientation_weight, 0.5);
+  EXPECT_EQ(p.gamma, 100.0);
+  EXPECT_EQ(p.gain, 150.0);
+  EXPECT_EQ(p.shaper_damping, 2.0);
+  EXPECT_EQ(p.shaper_frequency, 30.0);
+  EXPECT_EQ(p.dt, 1e-3);
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_NO_THROW(eacik::SolverParams::recommended().validate());
+}
+
+TEST(Params, ValidateNamesTheBadFieldAndValue) {
+  const auto with = [](auto change) {
+    eacik::SolverParams p;
+    change(p);
+    return p;
+  };
+  expect_invalid(with([](auto& p) { p.gamma = 0; }), "gamma = 0");
+  expect_invalid(with([](auto& p) { p.gamma = -1; }), "gamma = -1");
+  expect_invalid(with([](auto& p) { p.gain = 0; }), "gain = 0");
+  expect_invalid(with([](auto& p) { p.shaper_damping = -2; }), "shaper_damping = -2");
+  expect_invalid(with([](auto& p) { p.shaper_frequency = 0; }), "shaper_frequency = 0");
+  expect_invalid(with([](auto& p) { p.position_weight = 0; }), "position_weight = 0");
+  expect_invalid(with([](auto& p) { p.orientation_weight = -0.5; }), "orientation_weight = -0.5");
+  expect_invalid(with([](auto& p) { p.dt = 0; }), "dt = 0");
+  expect_invalid(with([](auto& p) { p.dt = -1e-3; }), "dt = -0.001");
+  expect_invalid(with([](auto& p) { p.dt = 10; }), "dt = 10");
+  expect_invalid(with([](auto& p) { p.gamma = std::nan(""); }), "gamma = nan");
+  expect_invalid(with([](auto& p) { p.substeps = 0; }), "substeps = 0");
+  expect_invalid(with([](auto& p) { p.max_substeps = 8; }), "max_substeps = 8");
+  expect_invalid(with([](auto& p) { p.max_joint_speed = 0; }), "max_joint_speed = 0");
+}
+
+}  // namespace

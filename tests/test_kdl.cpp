@@ -1,0 +1,136 @@
+// Forward kinematics and Jacobians against Orocos KDL on the same URDF. The KDL tree is built
+// straight from urdfdom's parse (not from eacik's Model), so the two paths share only the file.
+#include <gtest/gtest.h>
+
+#include <urdf_parser/urdf_parser.h>
+#include <kdl/jntarray.hpp>
+#include <kdl/tree.hpp>
+#include <kdl/treefksolverpos_recursive.hpp>
+#include <kdl/treejnttojacsolver.hpp>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace {
+
+KDL::Frame to_kdl(const urdf::Pose& p) {
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+      KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+// The usual URDF-to-KDL mapping: one segment per joint, the joint placed at the joint origin in
+// the parent link frame with its axis expressed there.
+void add_children(KDL::Tree& tree, const urdf::LinkConstSharedPtr& link) {
+  for (const auto& child : link->child_links) {
+    const urdf::JointSharedPtr& j = child->parent_joint;
+    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
+    const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z);
+    KDL::Joint joint(j->name, KDL::Joint::None);
+    switch (j->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::RotAxis);
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::TransAxis);
+        break;
+      default:
+        break;
+    }
+    tree.addSegment(KDL::Segment(child->name, joint, origin), link->name);
+    add_children(tree, child);
+  }
+}
+
+KDL::Tree kdl_tree(const urdf::ModelInterface& m) {
+  KDL::Tree tree(m.getRoot()->name);
+  add_children(tree, m.getRoot());
+  return tree;
+}
+
+void compare_with_kdl(const std::string& xml, const std::string& base, const std::string& left,
+                      const std::string& right, unsigned seed, int samples) {
+  const auto parsed = urdf::parseURDF(xml);
+  ASSERT_TRUE(parsed);
+  KDL::Tree tree = kdl_tree(*parsed);
+  KDL::TreeFkSolverPos_recursive fk(tree);
+  KDL::TreeJntToJacSolver jac(tree);
+
+  const eacik::Model model = eacik::load_urdf_string(xml);
+  const auto topo = eacik::make_dual_arm_topology(model, base, left, right);
+  const eacik::DynamicKinematics kin(model, topo);
+  std::mt19937 rng(seed);
+  const auto& segments = tree.getSegments();
+  const auto q_nr = [&](const std::string& joint_name) {
+    for (const auto& [name, element] : segments) {
+      if (element.segment.getJoint().getName() == joint_name &&
+          element.segment.getJoint().getType() != KDL::Joint::None) {
+        return static_cast<int>(element.q_nr);
+      }
+    }
+    return -1;
+  };
+  for (int s = 0; s < samples; ++s) {
+    const Eigen::VectorXd qb = eacik_test::random_within(kin.torso_lower(), kin.torso_upper(), rng);
+    const Eigen::VectorXd q1 = eacik_test::random_within(kin.arm_lower(0), kin.arm_upper(0), rng);
+    const Eigen::VectorXd q2 = eacik_test::random_within(kin.arm_lower(1), kin.arm_upper(1), rng);
+    KDL::JntArray q(tree.getNrOfJoints());
+    q.data.setZero();
+    std::vector<int> torso_cols, arm_cols[2];
+    for (int i = 0; i < kin.nb(); ++i) {
+      torso_cols.push_back(q_nr(kin.torso_names()[i]));
+      q(torso_cols.back()) = qb[i];
+    }
+    for (int k = 0; k < 2; ++k) {
+      for (int i = 0; i < kin.na(k); ++i) {
+        arm_cols[k].push_back(q_nr(kin.arm_names(k)[i]));
+        q(arm_cols[k].back()) = (k == 0 ? q1 : q2)[i];
+      }
+    }
+    auto l = kin.make_tip(0), r = kin.make_tip(1);
+    ASSERT_TRUE(kin.compute(qb, q1, q2, l, r));
+    KDL::Frame base_pose;
+    ASSERT_GE(fk.JntToCart(q, base_pose, base), 0);
+    for (int k = 0; k < 2; ++k) {
+      const auto& tip = k == 0 ? l : r;
+      KDL::Frame tip_pose;
+      ASSERT_GE(fk.JntToCart(q, tip_pose, k == 0 ? left : right), 0);
+      const KDL::Frame rel = base_pose.Inverse() * tip_pose;
+      Eigen::Matrix3d R;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) R(a, b) = rel.M(a, b);
+      }
+      EXPECT_MAT_NEAR(tip.position, Eigen::Vector3d(rel.p.x(), rel.p.y(), rel.p.z()), 1e-12);
+      EXPECT_MAT_NEAR(tip.rotation, R, 1e-12);
+      // KDL: reference point at the tip, expressed in the root frame; bring it to the base frame.
+      KDL::Jacobian J(tree.getNrOfJoints());
+      ASSERT_GE(jac.JntToJac(q, J, k == 0 ? left : right), 0);
+      J.changeBase(base_pose.M.Inverse());
+      Eigen::MatrixXd expected(6, kin.nb() + kin.na(k));
+      for (int i = 0; i < kin.nb(); ++i) expected.col(i) = J.data.col(torso_cols[i]);
+      for (int i = 0; i < kin.na(k); ++i) expected.col(kin.nb() + i) = J.data.col(arm_cols[k][i]);
+      EXPECT_MAT_NEAR(tip.jacobian, expected, 1e-12);
+    }
+  }
+}
+
+TEST(Kdl, PaperModelMatchesKdl) {
+  std::ifstream in(eacik_test::model_path(eacik_test::kPaperModel));
+  std::stringstream xml;
+  xml << in.rdbuf();
+  compare_with_kdl(xml.str(), "base_link", "left_tool", "right_tool", 5, 120);
+}
+
+TEST(Kdl, RandomTreesMatchKdl) {
+  for (unsigned seed = 200; seed < 225; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto tree = eacik_test::random_tree(seed);
+    compare_with_kdl(tree.xml, "base_link", "tip_left", "tip_right", seed, 5);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,124 @@
+// Orientation conventions: SO(3) log/exp, roll-pitch-yaw, and the Euler ZYX analytic Jacobian.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Vector3d random_unit(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  return Vector3d(n(rng), n(rng), n(rng)).normalized();
+}
+
+TEST(Orientation, LogInvertsExpIncludingNearIdentityAndPi) {
+  std::mt19937 rng(1);
+  for (double angle : {0.0, 1e-12, 1e-8, 1e-4, 0.3, 1.0, 2.0, 3.0, M_PI - 1e-3, M_PI - 1e-7}) {
+    for (int i = 0; i < 20; ++i) {
+      const Vector3d w = angle * random_unit(rng);
+      const Vector3d back = eacik::so3_log<double>(eacik::so3_exp<double>(w));
+      EXPECT_MAT_NEAR(back, w, 1e-9) << "angle " << angle;
+    }
+  }
+  // Exactly pi: the axis up to sign.
+  const Vector3d axis = Vector3d(1, 2, -0.5).normalized();
+  const Vector3d w = eacik::so3_log<double>(eacik::so3_exp<double>(Vector3d(M_PI * axis)));
+  EXPECT_NEAR(w.norm(), M_PI, 1e-9);
+  EXPECT_NEAR(std::abs(w.normalized().dot(axis)), 1.0, 1e-9);
+}
+
+TEST(Orientation, RpyRoundTripAndConvention) {
+  const Vector3d rpy(0.3, -0.4, 2.5);
+  const Matrix3d R = eacik::rpy_to_rotation<double>(rpy);
+  const Matrix3d expected =
+      (Eigen::AngleAxisd(2.5, Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.4, Vector3d::UnitY()) *
+       Eigen::AngleAxisd(0.3, Vector3d::UnitX()))
+          .toRotationMatrix();
+  EXPECT_MAT_NEAR(R, expected, 1e-15);
+  EXPECT_MAT_NEAR(eacik::rotation_to_rpy<double>(R), rpy, 1e-14);
+}
+
+TEST(Orientation, WrapAngle) {
+  EXPECT_NEAR(eacik::wrap_angle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(eacik::wrap_angle(-M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(eacik::wrap_angle(-3 * M_PI / 2), M_PI / 2, 1e-12);
+  EXPECT_NEAR(eacik::wrap_angle(0.25), 0.25, 1e-15);
+  EXPECT_NEAR(eacik::wrap_angle(2 * M_PI + 0.25), 0.25, 1e-12);
+}
+
+TEST(Orientation, RateMatrixMatchesFiniteDifferences) {
+  // w = T(phi) dphi/dt: check by differentiating R(phi(t)) along a random direction.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (int i = 0; i < 50; ++i) {
+    const Vector3d phi(u(rng), u(rng), u(rng)), dphi(u(rng), u(rng), u(rng));
+    const double h = 1e-6;
+    const Matrix3d Rp = eacik::rpy_to_rotation<double>(Vector3d(phi + h * dphi));
+    const Matrix3d Rm = eacik::rpy_to_rotation<double>(Vector3d(phi - h * dphi));
+    const Vector3d w = eacik::so3_log<double>(Matrix3d(Rp * Rm.transpose())) / (2 * h);
+    EXPECT_MAT_NEAR(Vector3d(eacik::rpy_rate_matrix<double>(phi) * dphi), w, 1e-8);
+    Matrix3d Tinv;
+    ASSERT_TRUE(eacik::EulerZYX::rate_matrix_inverse<double>(phi, Tinv));
+    EXPECT_MAT_NEAR(Matrix3d(Tinv * eacik::rpy_rate_matrix<double>(phi)), Matrix3d::Identity(),
+                    1e-12);
+  }
+}
+
+TEST(Orientation, EulerSingularityIsDetected) {
+  Matrix3d Tinv;
+  EXPECT_FALSE(eacik::EulerZYX::rate_matrix_inverse<double>(Vector3d(0.1, M_PI / 2, 0.2), Tinv));
+  Eigen::Matrix<double, 6, 4> J = Eigen::Matrix<double, 6, 4>::Random();
+  const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.0, -M_PI / 2, 0.0));
+  EXPECT_FALSE(eacik::EulerZYX::to_task_jacobian(R, J));
+  Vector3d rate;
+  EXPECT_FALSE(eacik::EulerZYX::reference_rate<double>(R, Vector3d(0.1, 0.2, 0.3), rate));
+}
+
+TEST(Orientation, EulerTaskJacobianMatchesFiniteDifferencesOnThePaperModel) {
+  const auto model = eacik::load_urdf_file(eacik_test::model_path(eacik_test::kPaperModel));
+  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  const eacik::PaperKinematics kin(model, topo);
+  std::mt19937 rng(11);
+  int checked = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const auto qb = eacik_test::random_within(kin.torso_lower(), kin.torso_upper(), rng);
+    const auto q1 = eacik_test::random_within(kin.arm_lower(0), kin.arm_upper(0), rng);
+    const auto q2 = eacik_test::random_within(kin.arm_lower(1), kin.arm_upper(1), rng);
+    auto l = kin.make_tip(0), r = kin.make_tip(1), lp = l, rp = r, lm = l, rm = r;
+    kin.compute(qb, q1, q2, l, r);
+    if (std::abs(eacik::rotation_to_rpy<double>(l.rotation)[1]) > 1.4) continue;  // near singular
+    auto J = l.jacobian;
+    ASSERT_TRUE(eacik::EulerZYX::to_task_jacobian(l.rotation, J));
+    const double h = 1e-6;
+    for (int i = 0; i < 8; ++i) {
+      auto a = q1, b = q1;
+      a[i] += h;
+      b[i] -= h;
+      kin.forward(qb, a, q2, lp, rp);
+      kin.forward(qb, b, q2, lm, rm);
+      const Vector3d d =
+          eacik::EulerZYX::orientation_error<double>(lp.rotation, lm.rotation) / (2 * h);
+      EXPECT_MAT_NEAR(Vector3d(J.block<3, 1>(3, 3 + i)), d, 1e-6);
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 50);
+}
+
+TEST(Orientation, PoseErrorIsZeroAtTheReferenceAndHasTheRightSign) {
+  const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.2, 0.1, -0.3));
+  const Vector3d p(0.5, 0.2, 0.1);
+  EXPECT_MAT_NEAR((eacik::pose_error<eacik::RotationVector>(p, R, p, R)),
+                  (Eigen::Matrix<double, 6, 1>::Zero()), 1e-15);
+  // Reference rotated by +0.01 about z relative to R: error +0.01 z (base frame).
+  const Matrix3d Rr = Eigen::AngleAxisd(0.01, Vector3d::UnitZ()).toRotationMatrix() * R;
+  const auto e =
+      eacik::pose_error<eacik::RotationVector>(Vector3d(p + Vector3d(0.1, 0, 0)), Rr, p, R);
+  EXPECT_MAT_NEAR(e, (Eigen::Matrix<double, 6, 1>() << 0.1, 0, 0, 0, 0, 0.01).finished(), 1e-12);
+}
+
+}  // namespace

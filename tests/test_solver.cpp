@@ -1,0 +1,356 @@
+// EAC-IK on the 22-DOF model: the reduced system against finite differences, the law after a
+// step, null-space input, degenerate errors, convergence, the Section 4 path and the limits.
+// Every test runs for the fixed-size and run-time-size solvers and both orientation conventions.
+#include <gtest/gtest.h>
+
+#include <iomanip>
+#include <iostream>
+
+#include "solver_fixture.hpp"
+
+namespace {
+
+using eacik::SolverParams;
+using eacik::StepStatus;
+using eacik_test::PaperRobot;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+template <typename S>
+class Solver : public ::testing::Test {};
+
+using Solvers = ::testing::Types<eacik::EacIk<3, 8>, eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic>,
+                                 eacik::EacIk<3, 8, eacik::EulerZYX>,
+                                 eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>>;
+class SolverNames {
+ public:
+  template <typename S>
+  static std::string GetName(int i) {
+    static const char* names[] = {"Fixed", "Dynamic", "FixedEuler", "DynamicEuler"};
+    return names[i];
+  }
+};
+TYPED_TEST_SUITE(Solver, Solvers, SolverNames);
+
+// A random reachable configuration and references a given error away from it.
+template <typename S>
+struct Scenario {
+  typename S::ArmVector q1, q2;
+  typename S::Input in;
+};
+
+template <typename S>
+Scenario<S> random_scenario(const S& ik, std::mt19937& rng, double pos_err, double rot_err) {
+  const auto& kin = ik.kinematics();
+  Scenario<S> sc{typename S::ArmVector(), typename S::ArmVector(), ik.make_input()};
+  // Sample away from the limits so that no limit shapes the step.
+  const auto shrink = [](const auto& lo, const auto& hi, double f) {
+    return std::make_pair((lo + f * (hi - lo)).eval(), (hi - f * (hi - lo)).eval());
+  };
+  const auto [l1, h1] = shrink(kin.arm_lower(0), kin.arm_upper(0), 0.25);
+  const auto [l2, h2] = shrink(kin.arm_lower(1), kin.arm_upper(1), 0.25);
+  sc.q1 = eacik_test::random_within(l1, h1, rng);
+  sc.q2 = eacik_test::random_within(l2, h2, rng);
+  std::normal_distribution<double> n;
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(std::uniform_real_distribution<double>(0, 40)(rng), qb, qbd);
+  sc.in.torso_position = typename S::TorsoVector(qb);
+  sc.in.torso_velocity = typename S::TorsoVector(qbd);
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  kin.forward(sc.in.torso_position, sc.q1, sc.q2, tl, tr);
+  for (int k = 0; k < 2; ++k) {
+    const auto& tip = k == 0 ? tl : tr;
+    const Eigen::Vector3d dp(n(rng), n(rng), n(rng)), dr(n(rng), n(rng), n(rng));
+    auto& r = sc.in.reference[k];
+    r.position = tip.position + pos_err * dp.normalized();
+    r.rotation = eacik::so3_exp<double>(Eigen::Vector3d(rot_err * dr.normalized())) * tip.rotation;
+    r.linear_velocity = 0.1 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    r.angular_velocity = 0.2 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+  }
+  return sc;
+}
+
+// N, W and V of eq. (23) at (q1, q2, input) from the free functions, as the solver should see them.
+template <typename S, typename Orientation>
+void reduced_pair(const S& ik, const typename S::ArmVector& q1, const typename S::ArmVector& q2,
+                  const typename S::Input& in, Eigen::Matrix<double, 3, 16>& N, Eigen::Vector3d& W,
+                  Eigen::Vector3d& V) {
+  const auto& kin = ik.kinematics();
+  const SolverParams& p = ik.params();
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  kin.compute(in.torso_position, q1, q2, tl, tr);
+  Vector6d E[2], a[2];
+  Eigen::Matrix<double, 6, 11> J[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto& tip = k == 0 ? tl : tr;
+    const auto& r = in.reference[k];
+    E[k] =
+        eacik::pose_error<Orientation, double>(r.position, r.rotation, tip.position, tip.rotation);
+    J[k] = tip.jacobian;
+    EXPECT_TRUE(Orientation::to_task_jacobian(tip.rotation, J[k]));
+    Eigen::Vector3d rate = Eigen::Vector3d::Zero();
+    EXPECT_TRUE(Orientation::template reference_rate<double>(r.rotation, r.angular_velocity, rate));
+    a[k] << r.linear_velocity, rate;
+    a[k] -= J[k].leftCols<3>() * Eigen::Vector3d(in.torso_velocity);
+  }
+  const Eigen::Vector3d eps(
+      eacik::weighted_norm<double>(E[0], p.position_weight, p.orientation_weight),
+      eacik::weighted_norm<double>(E[1], p.position_weight, p.orientation_weight),
+      eacik::weighted_norm<double>(Vector6d(E[0] - E[1]), p.position_weight, p.orientation_weight));
+  const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.gamma);
+  V = eacik::cost_vector<double>(lambda, eps);
+  const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.gamma);
+  const auto n = [&](const Vector6d& e, double ep) {
+    return eacik::normalized_gradient<double>(e, ep, p.position_weight, p.orientation_weight);
+  };
+  eacik::reduced_system<double>(C, n(E[0], eps[0]), n(E[1], eps[1]),
+                                n(Vector6d(E[0] - E[1]), eps[2]), J[0].rightCols<8>(),
+                                J[1].rightCols<8>(), a[0], a[1], N, W);
+}
+
+template <typename S>
+using OrientationOf = std::conditional_t<
+    std::is_same_v<S, eacik::EacIk<3, 8, eacik::EulerZYX>> ||
+        std::is_same_v<S, eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>>,
+    eacik::EulerZYX, eacik::RotationVector>;
+
+TYPED_TEST(Solver, CostDerivativeMatchesFiniteDifferencesAlongTheMotion) {
+  using S = TypeParam;
+  using O = OrientationOf<S>;
+  const PaperRobot& robot = PaperRobot::get();
+  const S ik(robot.model, robot.topo);
+  std::mt19937 rng(31);
+  const bool euler = std::is_same_v<O, eacik::EulerZYX>;
+  // The Euler error phi_r - phi has the analytic Jacobian exactly; log(R_r R^T) has the
+  // geometric one only to first order in the orientation error, so test it at a small one.
+  const double rot_err = euler ? 0.1 : 1e-4;
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    auto sc = random_scenario(ik, rng, 0.05, rot_err);
+    Eigen::Matrix<double, 3, 16> N;
+    Eigen::Vector3d W, V;
+    reduced_pair<S, O>(ik, sc.q1, sc.q2, sc.in, N, W, V);
+    Eigen::Matrix<double, 16, 1> thd = Eigen::Matrix<double, 16, 1>::Random();
+    // V along theta(t) = theta + t thd, theta_b(t), and the references moving with their rates.
+    const auto V_at = [&](double t) {
+      auto in = sc.in;
+      in.torso_position += t * in.torso_velocity;
+      for (auto& r : in.reference) {
+        r.position += t * r.linear_velocity;
+        if (euler) {
+          // Move phi_r linearly (phi_r' = T^-1 w_r), which is what the Euler error differentiates.
+          Eigen::Matrix3d Tinv = Eigen::Matrix3d::Identity();
+          const Eigen::Vector3d phi = eacik::rotation_to_rpy<double>(r.rotation);
+          eacik::EulerZYX::rate_matrix_inverse<double>(phi, Tinv);
+          r.rotation =
+              eacik::rpy_to_rotation<double>(Eigen::Vector3d(phi + t * Tinv * r.angular_velocity));
+        } else {
+          r.rotation = eacik::so3_exp<double>(Eigen::Vector3d(t * r.angular_velocity)) * r.rotation;
+        }
+      }
+      Eigen::Matrix<double, 3, 16> N2;
+      Eigen::Vector3d W2, V2;
+      reduced_pair<S, O>(ik, typename S::ArmVector(sc.q1 + t * thd.head<8>()),
+                         typename S::ArmVector(sc.q2 + t * thd.tail<8>()), in, N2, W2, V2);
+      return V2;
+    };
+    const double h = 1e-6;
+    const Eigen::Vector3d fd = (V_at(h) - V_at(-h)) / (2 * h);
+    const Eigen::Vector3d model = W - N * thd;
+    const double tol = euler ? 1e-5 * std::max(1.0, fd.norm()) : 2e-3 * std::max(1.0, fd.norm());
+    EXPECT_MAT_NEAR(model, fd, tol) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 30);
+}
+
+TYPED_TEST(Solver, StepSolvesTheReducedLawAndNullSpaceInputLeavesItUnchanged) {
+  using S = TypeParam;
+  using O = OrientationOf<S>;
+  const PaperRobot& robot = PaperRobot::get();
+  SolverParams p;
+  p.integrator = eacik::Integrator::Euler;
+  S ik(robot.model, robot.topo, p);
+  std::mt19937 rng(41);
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    auto sc = random_scenario(ik, rng, 0.01, 0.02);
+    Eigen::Matrix<double, 3, 16> N;
+    Eigen::Vector3d W, V;
+    reduced_pair<S, O>(ik, sc.q1, sc.q2, sc.in, N, W, V);
+    ik.reset(sc.q1, sc.q2);
+    auto out = ik.make_output();
+    const StepStatus st = ik.step(sc.in, out);
+    if (st != StepStatus::Ok) continue;  // a limit or damping shaped the rate: not this test
+    const Eigen::Matrix<double, 16, 1> rate = out.ik_velocity;
+    EXPECT_MAT_NEAR((N * rate).eval(), (p.gain * V + W).eval(), 1e-8 * (1 + W.norm()));
+    // A caller's secondary input is projected into the arms' task null spaces: N thd unchanged.
+    typename S::JointVector z = 0.05 * S::JointVector::Random(16);
+    sc.in.secondary = &z;
+    ik.reset(sc.q1, sc.q2);
+    if (ik.step(sc.in, out) != StepStatus::Ok) continue;  // a limit would scale N thd too
+    EXPECT_MAT_NEAR((N * out.ik_velocity).eval(), (N * rate).eval(), 1e-6);
+    EXPECT_GT((out.ik_velocity - rate).norm(), 1e-4);  // ... yet the joints moved differently
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);
+}
+
+TYPED_TEST(Solver, DegenerateErrorsStayFiniteAndConverge) {
+  using S = TypeParam;
+  const PaperRobot& robot = PaperRobot::get();
+  std::mt19937 rng(51);
+  for (const double factor : {1.0, -1.0, 0.5}) {  // E2 = E1, E2 = -E1, E2 = E1/2 (E1 || E2)
+    S ik(robot.model, robot.topo, SolverParams::recommended());
+    auto sc = random_scenario(ik, rng, 0.0, 0.0);
+    ik.reset(sc.q1, sc.q2);
+    const auto& kin = ik.kinematics();
+    auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+    kin.forward(sc.in.torso_position, sc.q1, sc.q2, tl, tr);
+    const Eigen::Vector3d dp(0.02, -0.01, 0.015), dr(0.02, 0.03, -0.01);
+    const bool euler = std::is_same_v<OrientationOf<S>, eacik::EulerZYX>;
+    for (int k = 0; k < 2; ++k) {
+      const double f = k == 0 ? 1.0 : factor;
+      const auto& tip = k == 0 ? tl : tr;
+      sc.in.reference[k].position = tip.position + f * dp;
+      // The same orientation error in the solver's own convention (rotation vector or rpy).
+      sc.in.reference[k].rotation =
+          euler ? eacik::rpy_to_rotation<double>(
+                      Eigen::Vector3d(eacik::rotation_to_rpy<double>(tip.rotation) + f * dr))
+                : eacik::so3_exp<double>(Eigen::Vector3d(f * dr)) * tip.rotation;
+      sc.in.reference[k].linear_velocity.setZero();
+      sc.in.reference[k].angular_velocity.setZero();
+    }
+    sc.in.torso_velocity.setZero();
+    auto out = ik.make_output();
+    ik.step(sc.in, out);
+    if (factor == 1.0) {
+      EXPECT_LT(out.diagnostics.eps[2], 1e-12) << "E1 = E2 must give eps3 = 0";
+    }
+    for (int i = 0; i < 600; ++i) {
+      ASSERT_NE(ik.step(sc.in, out), StepStatus::RejectedInput);
+      ASSERT_TRUE(out.command_position.allFinite() && out.command_velocity.allFinite());
+    }
+    EXPECT_LT(out.diagnostics.eps.maxCoeff(), 1e-6) << "factor " << factor;
+  }
+}
+
+TYPED_TEST(Solver, NonFiniteInputIsRejectedAndTheCommandHeld) {
+  using S = TypeParam;
+  const PaperRobot& robot = PaperRobot::get();
+  S ik(robot.model, robot.topo, SolverParams::recommended());
+  std::mt19937 rng(61);
+  auto sc = random_scenario(ik, rng, 0.01, 0.01);
+  ik.reset(sc.q1, sc.q2);
+  auto out = ik.make_output();
+  for (int i = 0; i < 5; ++i) ik.step(sc.in, out);
+  const typename S::JointVector held = out.command_position;
+  for (int field = 0; field < 4; ++field) {
+    auto bad = sc.in;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (field == 0) bad.reference[0].position[1] = nan;
+    if (field == 1) bad.reference[1].angular_velocity[2] = std::numeric_limits<double>::infinity();
+    if (field == 2) bad.torso_position[0] = nan;
+    if (field == 3) bad.reference[0].rotation(0, 0) = 2.0;  // not a rotation
+    EXPECT_EQ(ik.step(bad, out), StepStatus::RejectedInput) << "field " << field;
+    EXPECT_TRUE(out.diagnostics.flags.bad_input);
+    EXPECT_MAT_NEAR(out.command_position, held, 0.0);
+    EXPECT_MAT_NEAR(out.command_velocity, S::JointVector::Zero(16), 0.0);
+  }
+  EXPECT_NE(ik.step(sc.in, out), StepStatus::RejectedInput);  // and it carries on
+}
+
+// 20 seeded random initial errors of about 0.05 m and 0.1 rad per arm, static references and
+// torso: the recommended configuration converges below 1e-6 within 0.5 s in every case.
+TYPED_TEST(Solver, ConvergesFromRandomInitialErrors) {
+  using S = TypeParam;
+  const PaperRobot& robot = PaperRobot::get();
+  std::mt19937 rng(71);
+  struct Outcome {
+    int converged = 0;
+    double worst_time = 0, worst_final = 0, max_speed_ratio = 0;
+  };
+  Outcome outcome[2];
+  const SolverParams configs[2] = {SolverParams::recommended(), SolverParams::paper()};
+  for (int c = 0; c < 20; ++c) {
+    S probe(robot.model, robot.topo);
+    auto sc = random_scenario(probe, rng, 0.05, 0.1);
+    sc.in.torso_velocity.setZero();
+    for (auto& r : sc.in.reference) {
+      r.linear_velocity.setZero();
+      r.angular_velocity.setZero();
+    }
+    // Start from the configuration, aim at the perturbed pose: the error is the perturbation.
+    for (int which = 0; which < 2; ++which) {
+      S ik(robot.model, robot.topo, configs[which]);
+      ik.reset(sc.q1, sc.q2);
+      auto out = ik.make_output();
+      double t_conv = -1;
+      for (int i = 0; i < 500; ++i) {
+        ik.step(sc.in, out);
+        for (int j = 0; j < 16; ++j) {
+          outcome[which].max_speed_ratio = std::max(
+              outcome[which].max_speed_ratio, std::abs(out.ik_velocity[j]) / ik.speed_limit()[j]);
+        }
+        if (t_conv < 0 && out.diagnostics.eps.maxCoeff() < 1e-6) t_conv = (i + 1) * 1e-3;
+      }
+      if (t_conv >= 0) {
+        ++outcome[which].converged;
+        outcome[which].worst_time = std::max(outcome[which].worst_time, t_conv);
+      }
+      outcome[which].worst_final =
+          std::max(outcome[which].worst_final, out.diagnostics.eps.maxCoeff());
+    }
+  }
+  for (int which = 0; which < 2; ++which) {
+    std::cout << "[ figures  ] " << (which == 0 ? "recommended" : "paper      ") << ": converged "
+              << outcome[which].converged << "/20 within 0.5 s, worst time "
+              << outcome[which].worst_time << " s, worst final max eps " << std::scientific
+              << std::setprecision(2) << outcome[which].worst_final << std::defaultfloat
+              << ", max |thd|/limit " << std::setprecision(3) << outcome[which].max_speed_ratio
+              << "\n";
+  }
+  EXPECT_EQ(outcome[0].converged, 20);
+  EXPECT_LE(outcome[0].worst_time, 0.5);
+  EXPECT_LE(outcome[0].max_speed_ratio, 1.0 + 1e-12);
+  EXPECT_LE(outcome[1].max_speed_ratio, 1.0 + 1e-12);
+}
+
+// The Section 4 path, noise-free: with feedforward the mean position error at theta is below
+// 1e-5 m; with u = 0 (the paper's setting) the figure is reported.
+TYPED_TEST(Solver, Section4PathNoiseFree) {
+  using S = TypeParam;
+  SolverParams ff = SolverParams::recommended();
+  const typename S::JointVector posture = eacik::paper::comfort_posture();
+  const auto rec = eacik_test::run_path<S>(ff, eacik::paper::section4, 40.0, nullptr, &posture);
+  const auto pap = eacik_test::run_path<S>(SolverParams::paper(), eacik::paper::section4, 40.0,
+                                           nullptr, &posture);
+  std::cout << std::scientific << std::setprecision(2) << "[ figures  ] Section 4 noise-free, "
+            << "mean |e1p|, |e2p| at theta: recommended " << rec.e1p_theta << ", " << rec.e2p_theta
+            << " m; paper (u = 0) " << pap.e1p_theta << ", " << pap.e2p_theta
+            << " m; at theta_c: " << rec.e1p << ", " << pap.e1p << " m\n"
+            << std::defaultfloat;
+  EXPECT_LE(rec.e1p_theta, 1e-5);
+  EXPECT_LE(rec.e2p_theta, 1e-5);
+  EXPECT_TRUE(rec.finite && pap.finite);
+}
+
+// 40 s of the Section 4 path with SNR 15 dB noise: the limits hold at every step, nothing NaN.
+TYPED_TEST(Solver, LimitsHoldUnderHeavyNoise) {
+  using S = TypeParam;
+  for (const SolverParams& p : {SolverParams::recommended(), SolverParams::paper()}) {
+    eacik::paper::ReferenceNoise noise(eacik::paper::section4, 40.0, p.dt, 15.0, 2026);
+    const typename S::JointVector posture = eacik::paper::comfort_posture();
+    const auto m = eacik_test::run_path<S>(p, eacik::paper::section4, 40.0, &noise, &posture);
+    EXPECT_TRUE(m.finite);
+    EXPECT_EQ(m.rejected, 0);
+    EXPECT_LE(m.max_speed_ratio, 1.0 + 1e-12);
+    EXPECT_LE(m.max_position_violation, 0.0);
+    std::cout << std::scientific << std::setprecision(2) << "[ figures  ] SNR 15 dB, "
+              << (p.feedforward ? "recommended" : "paper") << ": mean e1p " << m.e1p << " m, e1a "
+              << m.e1a << " rad, eps3 " << m.eps3 << ", max |thd|/limit " << m.max_speed_ratio
+              << "\n"
+              << std::defaultfloat;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,256 @@
+// URDF loading: the shipped model, fixed-joint folding, and every rejected model by name.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace {
+
+using eacik::Model;
+using eacik::ModelError;
+
+// Expects load_urdf_string(xml) to throw ModelError whose message contains every needle.
+void expect_rejected(const std::string& xml, const std::vector<std::string>& needles) {
+  try {
+    (void)eacik::load_urdf_string(xml);
+    ADD_FAILURE() << "expected ModelError for:\n" << xml;
+  } catch (const ModelError& e) {
+    for (const auto& n : needles) {
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos)
+          << "message '" << e.what() << "' does not name '" << n << "'";
+    }
+  }
+}
+
+std::string robot(const std::string& body) {
+  return "<?xml version=\"1.0\"?><robot name=\"r\">" + body + "</robot>";
+}
+
+const std::string kTwoLinks = "<link name=\"a\"/><link name=\"b\"/>";
+
+std::string revolute(
+    const std::string& name, const std::string& parent, const std::string& child,
+    const std::string& axis = "0 0 1",
+    const std::string& limit = "lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"2\"") {
+  return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><axis xyz=\"" + axis + "\"/><limit " + limit +
+         "/></joint>";
+}
+
+TEST(Urdf, LoadsThePaperModel) {
+  const Model model = eacik::load_urdf_file(eacik_test::model_path(eacik_test::kPaperModel));
+  EXPECT_EQ(model.num_joints(), 22);
+  EXPECT_EQ(model.root_link(), "base_link");
+  for (int i = 0; i < model.num_joints(); ++i) {
+    const auto& j = model.joints()[i];
+    EXPECT_LT(j.parent, i) << j.name;
+    EXPECT_NEAR(j.axis.norm(), 1.0, 1e-15) << j.name;
+    EXPECT_LE(j.lower, j.upper) << j.name;
+    EXPECT_GT(j.velocity_limit, 0.0) << j.name;
+    EXPECT_TRUE(std::isfinite(j.velocity_limit)) << j.name;
+  }
+}
+
+TEST(Urdf, StringAndFileLoadersAgree) {
+  const std::string path = eacik_test::model_path(eacik_test::kPaperModel);
+  std::ifstream in(path);
+  std::stringstream content;
+  content << in.rdbuf();
+  const Model a = eacik::load_urdf_file(path);
+  const Model b = eacik::load_urdf_string(content.str());
+  ASSERT_EQ(a.num_joints(), b.num_joints());
+  ASSERT_EQ(a.links().size(), b.links().size());
+  for (int i = 0; i < a.num_joints(); ++i) {
+    EXPECT_EQ(a.joints()[i].name, b.joints()[i].name);
+    EXPECT_EQ(a.joints()[i].parent, b.joints()[i].parent);
+    EXPECT_EQ(a.joints()[i].placement.rotation, b.joints()[i].placement.rotation);
+    EXPECT_EQ(a.joints()[i].placement.translation, b.joints()[i].placement.translation);
+    EXPECT_EQ(a.joints()[i].axis, b.joints()[i].axis);
+    EXPECT_EQ(a.joints()[i].lower, b.joints()[i].lower);
+    EXPECT_EQ(a.joints()[i].velocity_limit, b.joints()[i].velocity_limit);
+  }
+}
+
+TEST(Urdf, FixedJointsAreFoldedIntoPlacements) {
+  const std::string xml = robot(
+      "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/><link name=\"d\"/>"
+      "<joint name=\"f1\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/>"
+      "<origin xyz=\"0.1 0 0\" rpy=\"0 0 1.5707963267948966\"/></joint>"
+      "<joint name=\"f2\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/>"
+      "<origin xyz=\"0 0.2 0\"/></joint>"
+      "<joint name=\"j\" type=\"prismatic\"><parent link=\"c\"/><child link=\"d\"/>"
+      "<origin xyz=\"0 0 0.3\"/><axis xyz=\"0 0 2\"/>"
+      "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>");
+  const Model m = eacik::load_urdf_string(xml);
+  ASSERT_EQ(m.num_joints(), 1);
+  EXPECT_TRUE(m.is_fixed_joint("f1"));
+  EXPECT_TRUE(m.is_fixed_joint("f2"));
+  const auto& j = m.joints()[0];
+  EXPECT_EQ(j.type, eacik::JointType::Prismatic);
+  EXPECT_EQ(j.parent, -1);
+  EXPECT_MAT_NEAR(j.axis, Eigen::Vector3d::UnitZ(), 1e-15);  // normalized
+  // a -> b: x 0.1, yaw 90 deg; b -> c: y 0.2 in b, i.e. -x 0.2 in a; then z 0.3.
+  EXPECT_MAT_NEAR(j.placement.translation, Eigen::Vector3d(-0.1, 0.0, 0.3), 1e-15);
+  Eigen::VectorXd q(1);
+  q << 0.5;
+  EXPECT_MAT_NEAR(m.link_pose("d", q).translation, Eigen::Vector3d(-0.1, 0.0, 0.8), 1e-15);
+}
+
+TEST(Urdf, ContinuousJointWithoutLimitIsUnbounded) {
+  const Model m = eacik::load_urdf_string(
+      robot(kTwoLinks +
+            "<joint name=\"c\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+            "<axis xyz=\"1 0 0\"/></joint>"));
+  ASSERT_EQ(m.num_joints(), 1);
+  EXPECT_EQ(m.joints()[0].lower, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(m.joints()[0].upper, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(m.joints()[0].velocity_limit, std::numeric_limits<double>::infinity());
+}
+
+TEST(Urdf, RejectsDocumentsThatAreNotUrdf) {
+  expect_rejected("", {"not a valid URDF"});
+  expect_rejected("this is not xml", {"not a valid URDF"});
+  expect_rejected("<html><body>hello</body></html>", {"not a valid URDF"});
+  expect_rejected("<robot name=\"r\"><link name=\"a\"/>", {"not a valid URDF"});
+}
+
+TEST(Urdf, RejectsAMissingFile) {
+  try {
+    (void)eacik::load_urdf_file("/nonexistent/robot.urdf");
+    FAIL();
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf"), std::string::npos);
+  }
+}
+
+TEST(Urdf, RejectsZeroAxis) {
+  expect_rejected(robot(kTwoLinks + revolute("bad_axis", "a", "b", "0 0 0")), {"bad_axis", "zero"});
+}
+
+TEST(Urdf, RejectsInvertedLimits) {
+  expect_rejected(
+      robot(kTwoLinks + revolute("inverted", "a", "b", "0 0 1",
+                                 "lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"2\"")),
+      {"inverted", "lower limit 1", "upper limit -1"});
+}
+
+TEST(Urdf, RejectsNonPositiveVelocityLimit) {
+  expect_rejected(
+      robot(kTwoLinks + revolute("slow", "a", "b", "0 0 1",
+                                 "lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"0\"")),
+      {"slow", "velocity limit 0"});
+  expect_rejected(
+      robot(kTwoLinks + revolute("backwards", "a", "b", "0 0 1",
+                                 "lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"-2\"")),
+      {"backwards", "velocity limit -2"});
+}
+
+TEST(Urdf, RejectsJointWhoseParentIsItsChild) {
+  // urdfdom accepts this file (its own check_urdf then recurses forever).
+  expect_rejected(robot(kTwoLinks + revolute("ab", "a", "b") + revolute("loop", "b", "b")),
+                  {"loop", "'b'", "both parent and child"});
+}
+
+TEST(Urdf, RejectsLinkWithTwoParents) {
+  expect_rejected(
+      robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>" + revolute("ab", "a", "b") +
+            revolute("ac", "a", "c") + revolute("cb", "c", "b")),
+      {"'b'", "'ab'", "'cb'"});
+}
+
+TEST(Urdf, RejectsMissingLinksAndMimicsOfUnknownJoints) {
+  expect_rejected(robot(kTwoLinks + revolute("ab", "a", "b") + revolute("bx", "b", "nowhere")),
+                  {"nowhere"});
+  expect_rejected(
+      robot(kTwoLinks +
+            "<joint name=\"m\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>"
+            "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+            "<mimic joint=\"ghost\"/></joint>"),
+      {"'m'", "ghost"});
+}
+
+TEST(Urdf, RejectsRevoluteWithoutLimits) {
+  expect_rejected(robot(kTwoLinks + "<joint name=\"free\" type=\"revolute\"><parent link=\"a\"/>"
+                                    "<child link=\"b\"/><axis xyz=\"0 0 1\"/></joint>"),
+                  {"free"});
+}
+
+TEST(Urdf, RejectsNonFiniteLimits) {
+  expect_rejected(
+      robot(kTwoLinks + revolute("nan_limit", "a", "b", "0 0 1",
+                                 "lower=\"nan\" upper=\"1\" effort=\"1\" velocity=\"2\"")),
+      {"nan_limit"});
+}
+
+TEST(Urdf, RandomTreesLoadWithParentsBeforeChildren) {
+  for (unsigned seed = 100; seed < 130; ++seed) {
+    const auto tree = eacik_test::random_tree(seed);
+    const Model m = eacik::load_urdf_string(tree.xml);
+    for (int i = 0; i < m.num_joints(); ++i) EXPECT_LT(m.joints()[i].parent, i);
+    // Depth-first: every joint's subtree is contiguous, i.e. a joint's parent is the nearest
+    // earlier joint that is an ancestor.
+    for (int i = 1; i < m.num_joints(); ++i) {
+      int p = m.joints()[i].parent;
+      for (int a = i - 1; a > p; --a) {
+        int anc = a;
+        while (anc > p) anc = m.joints()[anc].parent;
+        EXPECT_EQ(anc, p) << "joint " << m.joints()[i].name << " out of depth-first order";
+      }
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Inputs the fuzzer once broke the loader with (fuzz/regressions/): each now loads into a sane
+// model or throws ModelError.
+TEST(Urdf, FuzzerRegressionsLoadSanelyOrThrowModelError) {
+  namespace fs = std::filesystem;
+  int files = 0, rejected = 0;
+  for (const auto& entry :
+       fs::directory_iterator(std::string(EACIK_SOURCE_DIR) + "/fuzz/regressions")) {
+    std::ifstream in(entry.path());
+    std::stringstream xml;
+    xml << in.rdbuf();
+    ++files;
+    try {
+      const Model m = eacik::load_urdf_string(xml.str());
+      for (const auto& j : m.joints()) {
+        EXPECT_TRUE(j.placement.translation.allFinite()) << entry.path();
+        EXPECT_NEAR(j.axis.norm(), 1.0, 1e-12) << entry.path();
+        EXPECT_GT(j.velocity_limit, 0.0) << entry.path();
+      }
+    } catch (const ModelError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_GE(files, 7);
+  EXPECT_GE(rejected, 5);
+}
+
+TEST(Urdf, NearlyAlignedAxisKeepsItsTilt) {
+  const Model m = eacik::load_urdf_string(robot(
+      "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/><link name=\"d\"/>" +
+      revolute("t", "a", "b", "1 3e-8 0", "lower=\"0\" upper=\"3\" effort=\"0\" velocity=\"1\"") +
+      "<joint name=\"l\" type=\"continuous\"><parent link=\"b\"/><child link=\"c\"/>"
+      "<origin xyz=\"0 1 0\"/></joint><joint name=\"r\" type=\"continuous\"><parent "
+      "link=\"b\"/><child link=\"d\"/></joint>"));
+  const auto topo = eacik::make_dual_arm_topology(m, "a", "c", "d");
+  const eacik::DynamicKinematics kin(m, topo);
+  auto l = kin.make_tip(0), r = kin.make_tip(1);
+  Eigen::VectorXd qb(1), q(1);
+  qb << 3.0;
+  q << 0.0;
+  ASSERT_TRUE(kin.compute(qb, q, q, l, r));
+  Eigen::VectorXd all = Eigen::VectorXd::Zero(3);
+  all[m.find_joint("t")] = 3.0;
+  EXPECT_MAT_NEAR(l.position, m.link_pose("c", all).translation, 1e-15);
+  EXPECT_NE(l.jacobian(4, 0), 0.0);  // the axis' y component survives
+}
+
+}  // namespace
