@@ -354,3 +354,37 @@ TYPED_TEST(Solver, LimitsHoldUnderHeavyNoise) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  const eacik::PaperEacIk ik(robot.model, robot.topo);
+  const eacik::PaperEacIk::JointVector posture = eacik::paper::comfort_posture();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  auto left = eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0));
+  auto right = eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0));
+  eacik::PaperEacIk::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
+  const auto ok = ik.solve_static(qb, left, right, q1, q2);
+  EXPECT_TRUE(ok.converged) << ok.message;
+  EXPECT_LT(std::max(ok.error[0], ok.error[1]), 1e-9);
+  // Within the limits, and the solver itself untouched.
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_GE(q1[i], ik.lower_limit()[i]);
+    EXPECT_LE(q1[i], ik.upper_limit()[i]);
+  }
+  EXPECT_MAT_NEAR(ik.position(), eacik::PaperEacIk::JointVector::Zero().cwiseMax(ik.lower_limit()),
+                  0.0);
+  // Two metres away: no convergence, and the message says why.
+  right.position += Eigen::Vector3d(2.0, 0.0, 0.0);
+  q1 = posture.head<8>();
+  q2 = posture.tail<8>();
+  const auto far = ik.solve_static(qb, left, right, q1, q2);
+  EXPECT_FALSE(far.converged);
+  EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
+  EXPECT_GT(far.error[1], 1.0);
+  EXPECT_TRUE(q2.allFinite());
+}
+
+}  // namespace
