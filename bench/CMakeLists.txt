@@ -16,6 +16,7 @@ target_link_libraries(eacik_bench PRIVATE eacik_bench_common eacik_warnings benc
 if(orocos_kdl_FOUND)
   target_sources(eacik_bench PRIVATE bench_kdl.cpp)
   target_include_directories(eacik_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_include_directories(eacik_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # kdl_tree.hpp
   target_link_libraries(eacik_bench PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 else()
   message(STATUS "Orocos KDL not found: BM_KdlTreeIkVelWdls is not built "

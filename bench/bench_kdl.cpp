@@ -20,52 +20,16 @@
 #include <stdexcept>
 
 #include "bench_common.hpp"
+#include "kdl_tree.hpp"
 
 namespace {
 
-// The URDF-to-KDL converter of tests/test_kdl.cpp: one segment per joint.
-KDL::Frame to_kdl(const urdf::Pose& p) {
-  return KDL::Frame(
-      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-      KDL::Vector(p.position.x, p.position.y, p.position.z));
-}
-
-void add_children(KDL::Tree& tree, const urdf::LinkConstSharedPtr& link) {
-  for (const auto& child : link->child_links) {
-    const urdf::JointSharedPtr& j = child->parent_joint;
-    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
-    const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z);
-    KDL::Joint joint(j->name, KDL::Joint::None);
-    switch (j->type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS:
-        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::RotAxis);
-        break;
-      case urdf::Joint::PRISMATIC:
-        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::TransAxis);
-        break;
-      default:
-        break;
-    }
-    tree.addSegment(KDL::Segment(child->name, joint, origin), link->name);
-    add_children(tree, child);
-  }
-}
-
-KDL::Tree kdl_tree(const urdf::ModelInterface& m) {
-  KDL::Tree tree(m.getRoot()->name);
-  add_children(tree, m.getRoot());
-  return tree;
-}
+using eacik_kdl::kdl_tree;
 
 int q_nr(const KDL::Tree& tree, const std::string& joint_name) {
-  for (const auto& [name, element] : tree.getSegments()) {
-    if (element.segment.getJoint().getName() == joint_name &&
-        element.segment.getJoint().getType() != KDL::Joint::None) {
-      return static_cast<int>(element.q_nr);
-    }
-  }
-  throw std::runtime_error("bench: no KDL joint " + joint_name);
+  const int index = eacik_kdl::q_nr(tree, joint_name);
+  if (index < 0) throw std::runtime_error("bench: no KDL joint " + joint_name);
+  return index;
 }
 
 void BM_KdlTreeIkVelWdls_paper22(benchmark::State& state) {

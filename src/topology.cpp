@@ -5,20 +5,13 @@
 #include <sstream>
 
 #include "eacik/errors.hpp"
+#include "text.hpp"
 
 namespace eacik {
 namespace {
 
-std::string quoted(const std::string& s) {
-  return "'" + s + "'";
-}
-
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::number;
+using detail::quoted;
 
 // Links from `base` down to `tip`, both included; empty when `tip` does not descend from `base`.
 std::vector<std::string> link_chain(const Model& model, const std::string& base,

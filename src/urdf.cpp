@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "eacik/urdf_interface.hpp"
+#include "text.hpp"
 
 namespace eacik {
 namespace {
@@ -58,16 +59,8 @@ FrameTransform<double> to_transform(const urdf::Pose& pose) {
   return t;
 }
 
-std::string quoted(const std::string& s) {
-  return "'" + s + "'";
-}
-
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::number;
+using detail::quoted;
 
 // Per-joint checks that urdfdom does not make; they apply to every joint of the tree.
 void check_joint(const urdf::Joint& j) {

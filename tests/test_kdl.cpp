@@ -12,45 +12,12 @@
 #include <random>
 #include <sstream>
 
+#include "kdl_tree.hpp"
 #include "test_util.hpp"
 
 namespace {
 
-KDL::Frame to_kdl(const urdf::Pose& p) {
-  return KDL::Frame(
-      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-      KDL::Vector(p.position.x, p.position.y, p.position.z));
-}
-
-// The usual URDF-to-KDL mapping: one segment per joint, the joint placed at the joint origin in
-// the parent link frame with its axis expressed there.
-void add_children(KDL::Tree& tree, const urdf::LinkConstSharedPtr& link) {
-  for (const auto& child : link->child_links) {
-    const urdf::JointSharedPtr& j = child->parent_joint;
-    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
-    const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z);
-    KDL::Joint joint(j->name, KDL::Joint::None);
-    switch (j->type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS:
-        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::RotAxis);
-        break;
-      case urdf::Joint::PRISMATIC:
-        joint = KDL::Joint(j->name, origin.p, axis / axis.Norm(), KDL::Joint::TransAxis);
-        break;
-      default:
-        break;
-    }
-    tree.addSegment(KDL::Segment(child->name, joint, origin), link->name);
-    add_children(tree, child);
-  }
-}
-
-KDL::Tree kdl_tree(const urdf::ModelInterface& m) {
-  KDL::Tree tree(m.getRoot()->name);
-  add_children(tree, m.getRoot());
-  return tree;
-}
+using eacik_kdl::kdl_tree;
 
 void compare_with_kdl(const std::string& xml, const std::string& base, const std::string& left,
                       const std::string& right, unsigned seed, int samples) {
@@ -64,15 +31,8 @@ void compare_with_kdl(const std::string& xml, const std::string& base, const std
   const auto topo = eacik::make_dual_arm_topology(model, base, left, right);
   const eacik::DynamicKinematics kin(model, topo);
   std::mt19937 rng(seed);
-  const auto& segments = tree.getSegments();
   const auto q_nr = [&](const std::string& joint_name) {
-    for (const auto& [name, element] : segments) {
-      if (element.segment.getJoint().getName() == joint_name &&
-          element.segment.getJoint().getType() != KDL::Joint::None) {
-        return static_cast<int>(element.q_nr);
-      }
-    }
-    return -1;
+    return eacik_kdl::q_nr(tree, joint_name);
   };
   for (int s = 0; s < samples; ++s) {
     const Eigen::VectorXd qb = eacik_test::random_within(kin.torso_lower(), kin.torso_upper(), rng);
