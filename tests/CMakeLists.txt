@@ -25,6 +25,7 @@ eacik_add_test(test_orientation SOURCES test_orientation.cpp)
 eacik_add_test(test_eac_pieces SOURCES test_eac_pieces.cpp)
 eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
+eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 eacik_add_test(test_no_alloc NO_INSTANCES SOURCES test_no_alloc.cpp no_alloc_dynamic.cpp no_alloc_euler.cpp
                no_alloc_znn.cpp no_alloc_dls.cpp)

@@ -1,0 +1,175 @@
+// Hostile inputs: every non-finite field is rejected with the command held; unreachable and
+// jumping references, extreme gamma, configurations at the limits and a straight arm give
+// finite commands inside the limits.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <iostream>
+
+#include "solver_fixture.hpp"
+
+namespace {
+
+using eacik::SolverParams;
+using eacik::StepStatus;
+using S = eacik::PaperEacIk;
+
+struct Rig {
+  S ik;
+  S::Input in;
+  S::Output out;
+  explicit Rig(const SolverParams& p)
+      : ik(eacik_test::PaperRobot::get().model, eacik_test::PaperRobot::get().topo, p),
+        in(ik.make_input()),
+        out(ik.make_output()) {
+    const S::JointVector posture = eacik::paper::comfort_posture();
+    S::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(0.0, qb, qbd);
+    in.torso_position = qb;
+    in.torso_velocity = qbd;
+    for (int k = 0; k < 2; ++k) {
+      in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
+    }
+    EXPECT_TRUE(ik.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
+    ik.reset(q1, q2);
+  }
+  // Steps n times and checks that every command is finite and inside the limits.
+  void run_checked(int n) {
+    for (int i = 0; i < n; ++i) {
+      ik.step(in, out);
+      ASSERT_TRUE(out.command_position.allFinite() && out.command_velocity.allFinite());
+      for (int j = 0; j < 16; ++j) {
+        ASSERT_GE(out.command_position[j], ik.lower_limit()[j]);
+        ASSERT_LE(out.command_position[j], ik.upper_limit()[j]);
+        ASSERT_LE(std::abs(out.command_velocity[j]), ik.speed_limit()[j] * (1 + 1e-12));
+        ASSERT_LE(std::abs(out.ik_velocity[j]), ik.speed_limit()[j] * (1 + 1e-12));
+      }
+    }
+  }
+};
+
+TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
+  Rig rig(SolverParams::recommended());
+  rig.run_checked(10);
+  const S::JointVector held = rig.out.command_position;
+  std::vector<std::function<void(S::Input&, double)>> fields;
+  for (int i = 0; i < 3; ++i) {
+    fields.push_back([i](S::Input& in, double v) { in.torso_position[i] = v; });
+    fields.push_back([i](S::Input& in, double v) { in.torso_velocity[i] = v; });
+  }
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].position[i] = v; });
+      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].linear_velocity[i] = v; });
+      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].angular_velocity[i] = v; });
+      for (int j = 0; j < 3; ++j) {
+        fields.push_back([k, i, j](S::Input& in, double v) { in.reference[k].rotation(i, j) = v; });
+      }
+    }
+  }
+  int rejected = 0;
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
+    for (const auto& set : fields) {
+      S::Input in = rig.in;
+      set(in, bad);
+      ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+      ASSERT_EQ(rig.out.command_position, held);
+      ASSERT_EQ(rig.out.command_velocity, S::JointVector::Zero());
+      ++rejected;
+    }
+    S::JointVector secondary = S::JointVector::Zero();
+    secondary[5] = bad;
+    S::Input in = rig.in;
+    in.secondary = &secondary;
+    ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+    ++rejected;
+  }
+  EXPECT_EQ(rejected, 3 * (6 + 2 * 3 * 3 + 2 * 9) + 3);
+  // The state was never touched: the next valid period carries on from where it was.
+  EXPECT_MAT_NEAR(rig.ik.position(), rig.out.ik_position, 0.0);
+  rig.run_checked(10);
+}
+
+TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
+  for (const SolverParams& p : {SolverParams::recommended(), SolverParams::paper()}) {
+    Rig rig(p);
+    rig.in.torso_velocity.setZero();
+    for (auto& r : rig.in.reference) {
+      r.linear_velocity.setZero();
+      r.angular_velocity.setZero();
+    }
+    rig.in.reference[1].position += Eigen::Vector3d(1.0, -1.0, 0.5);  // ~1.5 m beyond reach
+    rig.run_checked(3000);
+    std::cout << "[ figures  ] unreachable, " << (p.feedforward ? "recommended" : "paper")
+              << ": final status " << eacik::to_string(rig.out.status) << ", eps2 "
+              << rig.out.diagnostics.eps[1] << ", damped " << rig.out.diagnostics.flags.damped
+              << ", velocity-limited " << rig.out.diagnostics.flags.velocity_limited
+              << ", position-limited " << rig.out.diagnostics.flags.position_limited << "\n";
+    EXPECT_GT(rig.out.diagnostics.eps[1], 0.3);       // it cannot get there ...
+    EXPECT_EQ(rig.out.status, StepStatus::Degraded);  // ... and the status says so
+    EXPECT_NE(rig.out.status, StepStatus::RejectedInput);
+  }
+}
+
+TEST(Hostile, ReferenceJumpingByAMetreInOnePeriod) {
+  Rig rig(SolverParams::recommended());
+  rig.run_checked(50);
+  for (auto& r : rig.in.reference) r.position += Eigen::Vector3d(0.0, 0.0, 1.0);
+  rig.run_checked(50);
+  for (auto& r : rig.in.reference) r.position -= Eigen::Vector3d(0.0, 0.0, 1.0);
+  rig.run_checked(2000);
+  EXPECT_LT(rig.out.diagnostics.eps.maxCoeff(), 1e-2);  // back on the (moving-free) reference
+}
+
+TEST(Hostile, ExtremeGammaStaysFinite) {
+  for (const double gamma : {1e-9, 1e6}) {
+    SolverParams p = SolverParams::recommended();
+    p.gamma = gamma;
+    Rig rig(p);
+    for (auto& r : rig.in.reference) r.position += Eigen::Vector3d(0.01, 0.02, -0.01);
+    rig.run_checked(500);
+    EXPECT_TRUE(rig.out.diagnostics.lambda.allFinite());
+    EXPECT_NEAR(rig.out.diagnostics.lambda.sum(), 1.0, 1e-12);
+  }
+}
+
+TEST(Hostile, ConfigurationsAtTheLimitsAndAStraightArm) {
+  Rig rig(SolverParams::recommended());
+  // Every joint exactly at its lower limit, then at its upper limit.
+  for (const bool upper : {false, true}) {
+    const S::JointVector q = upper ? rig.ik.upper_limit() : rig.ik.lower_limit();
+    rig.ik.reset(q.head<8>(), q.tail<8>());
+    rig.run_checked(500);
+  }
+  // Zero configuration: both arms straight out (elbow at its limit 0, a singular pose), with the
+  // references a few centimetres away.
+  rig.ik.reset(S::ArmVector::Zero(), S::ArmVector::Zero());
+  const auto& kin = rig.ik.kinematics();
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  kin.forward(rig.in.torso_position, S::ArmVector::Zero(), S::ArmVector::Zero(), tl, tr);
+  rig.in.reference[0].position = tl.position + Eigen::Vector3d(-0.05, 0.0, 0.02);
+  rig.in.reference[0].rotation = tl.rotation;
+  rig.in.reference[1].position = tr.position + Eigen::Vector3d(-0.05, 0.0, 0.02);
+  rig.in.reference[1].rotation = tr.rotation;
+  for (auto& r : rig.in.reference) {
+    r.linear_velocity.setZero();
+    r.angular_velocity.setZero();
+  }
+  rig.in.torso_velocity.setZero();
+  rig.run_checked(1000);
+  EXPECT_LT(rig.out.diagnostics.eps.maxCoeff(), 1e-3);  // it bends out of the singularity
+}
+
+TEST(Hostile, BadPeriodsAreRefusedAtConstruction) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  for (const double dt : {0.0, -1e-3, 10.0, std::numeric_limits<double>::quiet_NaN()}) {
+    SolverParams p;
+    p.dt = dt;
+    EXPECT_THROW(S(robot.model, robot.topo, p), eacik::ParameterError) << dt;
+  }
+}
+
+}  // namespace
