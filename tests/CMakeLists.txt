@@ -28,7 +28,7 @@ eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 eacik_add_test(test_no_alloc NO_INSTANCES SOURCES test_no_alloc.cpp no_alloc_dynamic.cpp no_alloc_euler.cpp
-               no_alloc_znn.cpp no_alloc_dls.cpp)
+               no_alloc_znn.cpp no_alloc_dls.cpp stress.cpp)
 
 if(orocos_kdl_FOUND)
   eacik_add_test(test_kdl SOURCES test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
