@@ -1,7 +1,7 @@
 // Small driver for valgrind --tool=callgrind --collect-atstart=no: runs N periods of one solver
 // (or N kinematics passes) along the Section 4 path, with collection switched on only around the
 // loop, so that instructions / N is the cost of one period.
-//   bench_callgrind eac_paper|eac_recommended|znn|dls|kinematics [N]
+//   bench_callgrind eac_paper|eac_paper_euler|eac_recommended|znn|dls|kinematics [N]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -54,7 +54,9 @@ int run_kinematics(long n) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s eac_paper|eac_recommended|znn|dls|kinematics [N]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s eac_paper|eac_paper_euler|eac_recommended|znn|dls|kinematics [N]\n",
+                 argv[0]);
     return 2;
   }
   const long n = argc > 2 ? std::atol(argv[2]) : 2000;
@@ -62,6 +64,11 @@ int main(int argc, char** argv) {
   eacik_bench::paper_scenario();  // set-up outside the measured loop
   if (std::strcmp(mode, "eac_paper") == 0) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::paper(), n);
+  }
+  if (std::strcmp(mode, "eac_paper_euler") == 0) {
+    eacik::SolverParams p = eacik::SolverParams::paper();
+    p.integrator = eacik::Integrator::Euler;  // one evaluation per period (diagnostic)
+    return run_solver<eacik::PaperEacIk>(p, n);
   }
   if (std::strcmp(mode, "eac_recommended") == 0) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::recommended(), n);

@@ -73,7 +73,7 @@ template <typename Solver>
 void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
   PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
   std::vector<double> ns;
-  double substeps = 0, rank_trigger = 0, error_trigger = 0;
+  double substeps = 0, substepped = 0, rank_trigger = 0, error_trigger = 0;
   ns.reserve(static_cast<std::size_t>(eacik_bench::kPathSteps) * 4);
   for (auto _ : state) {
     state.PauseTiming();
@@ -87,7 +87,9 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
       ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
       const auto& d = run.output().diagnostics;
       substeps += d.substeps;
-      // Which condition of step()'s adaptive sub-stepping holds at the start of the period.
+      substepped += d.substeps > params.substeps ? 1 : 0;
+      // How often each condition of step()'s adaptive sub-stepping holds at the start of the
+      // period (the rank condition sub-steps only with a large correction as well).
       rank_trigger += std::sqrt(d.min_singular) < params.substep_singular ? 1 : 0;
       error_trigger += d.eps.maxCoeff() > params.substep_error ? 1 : 0;
       wrapped = run.advance();
@@ -106,6 +108,7 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
   state.counters["periods"] = static_cast<double>(ns.size());
   const double n = static_cast<double>(ns.size());
   state.counters["substeps"] = substeps / n;
+  state.counters["substepped"] = substepped / n;        // periods with more than `substeps`
   state.counters["rank_trigger"] = rank_trigger / n;    // sigma_min(N) < substep_singular
   state.counters["error_trigger"] = error_trigger / n;  // max eps > substep_error
 }

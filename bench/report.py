@@ -22,8 +22,8 @@ def load(path):
             continue  # prefer the median when both are present
         scale = TO_NS[b.get("time_unit", "ns")]
         entry = {"real": b["real_time"] * scale, "cpu": b["cpu_time"] * scale}
-        for k in ("p50_ns", "p99_ns", "p999_ns", "max_ns", "substeps", "rank_trigger",
-                  "error_trigger"):
+        for k in ("p50_ns", "p99_ns", "p999_ns", "max_ns", "substeps", "substepped",
+                  "rank_trigger", "error_trigger"):
             if k in b:
                 entry[k] = b[k]
         med[name] = entry
@@ -81,12 +81,14 @@ def main():
         out.append(f"| {q} | {vr:.2f} | {vc:.2f} | {vi_s} | {tgt} | "
                    f"{'yes' if ok(vc) else '**no**'} |")
     out += ["", "## Per-period times along the whole 40 s path (steady_clock per step)", "",
-            "| benchmark | p50 | p99 | p99.9 | max | sub-steps / period | rank trigger | error trigger |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|"]
+            "| benchmark | p50 | p99 | p99.9 | max | sub-steps / period | periods sub-stepped "
+            "| sigma_min(N) < 0.15 | max eps > 1e-2 |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, e in med.items():
         if "p99_ns" in e:
             out.append(f"| `{name}` | {fmt(e['p50_ns'])} | {fmt(e['p99_ns'])} | "
                        f"{fmt(e['p999_ns'])} | {fmt(e['max_ns'])} | {e.get('substeps', 0):.2f} | "
+                       f"{100 * e.get('substepped', 0):.1f} % | "
                        f"{100 * e.get('rank_trigger', 0):.1f} % | {100 * e.get('error_trigger', 0):.1f} % |")
     scaling = {}
     for name, e in med.items():

@@ -35,6 +35,7 @@ struct RunMetrics {
   bool finite = true;                 ///< no NaN/inf anywhere
   int rejected = 0;                   ///< steps with RejectedInput
   int steps = 0;
+  double substeps = 0;  ///< mean integration sub-steps per period
 };
 
 /// Runs `Solver` along `reference(arm, t)` with the Section 4 torso motion for `duration` [s]
@@ -101,6 +102,7 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
         m.e2p_theta += E[1].head<3>().norm();
       }
     }
+    m.substeps += out.diagnostics.substeps;
     m.finite = m.finite && out.command_position.allFinite() && out.command_velocity.allFinite() &&
                out.ik_position.allFinite() && out.diagnostics.eps.allFinite();
     for (int j = 0; j < ik.num_joints(); ++j) {
@@ -113,7 +115,8 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
     }
   }
   m.steps = static_cast<int>(n);
-  for (double* v : {&m.e1p, &m.e1a, &m.e2p, &m.e2a, &m.eps3, &m.e1p_theta, &m.e2p_theta}) {
+  for (double* v :
+       {&m.e1p, &m.e1a, &m.e2p, &m.e2a, &m.eps3, &m.e1p_theta, &m.e2p_theta, &m.substeps}) {
     *v /= double(n);
   }
   return m;

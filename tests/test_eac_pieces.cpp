@@ -155,6 +155,29 @@ TEST(ControlLaw, SurvivesRankLossAndZeroError) {
   EXPECT_NEAR(s.damping, 1e-4, 1e-18);
 }
 
+// The closed-form 3x3 Cholesky agrees with Eigen's LDLT on random SPD matrices, and hands
+// semi-definite or indefinite ones to LDLT (same answer as LDLT, finite).
+TEST(SolveSymmetric3, MatchesLdltAndFallsBackOnSemiDefinite) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int c = 0; c < 200; ++c) {
+    Eigen::Matrix<double, 3, 5> B;
+    for (int i = 0; i < 15; ++i) B.data()[i] = u(rng);
+    Matrix3d A = B * B.transpose();
+    A.diagonal().array() += std::pow(10.0, -6.0 * (c % 4) / 3.0);  // condition up to ~1e6
+    const Vector3d r(u(rng), u(rng), u(rng));
+    const Vector3d x = eacik::solve_symmetric3<double>(A, r);
+    EXPECT_LE((A * x - r).norm(), 1e-9 * (1.0 + x.norm() * A.norm())) << "case " << c;
+  }
+  Eigen::Matrix<double, 3, 2> B = Eigen::Matrix<double, 3, 2>::Random();
+  const Matrix3d S = B * B.transpose();  // rank 2
+  const Vector3d r = S * Vector3d(0.3, -0.2, 0.1);
+  const Vector3d x = eacik::solve_symmetric3<double>(S, r);
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_MAT_NEAR(x, Vector3d(S.ldlt().solve(r)), 1e-12);
+  EXPECT_TRUE(eacik::solve_symmetric3<double>(Matrix3d::Zero(), r).allFinite());
+}
+
 TEST(AdaptiveDamping, ZeroAboveThresholdAndMaximalAtRankLoss) {
   EXPECT_EQ(eacik::adaptive_damping(0.02, 0.01, 0.01), 0.0);
   EXPECT_NEAR(eacik::adaptive_damping(0.0, 0.01, 0.01), 1e-4, 1e-18);

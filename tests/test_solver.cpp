@@ -327,10 +327,13 @@ TYPED_TEST(Solver, Section4PathNoiseFree) {
   std::cout << std::scientific << std::setprecision(2) << "[ figures  ] Section 4 noise-free, "
             << "mean |e1p|, |e2p| at theta: recommended " << rec.e1p_theta << ", " << rec.e2p_theta
             << " m; paper (u = 0) " << pap.e1p_theta << ", " << pap.e2p_theta
-            << " m; at theta_c: " << rec.e1p << ", " << pap.e1p << " m\n"
-            << std::defaultfloat;
+            << " m; at theta_c: " << rec.e1p << ", " << pap.e1p << " m; sub-steps/period "
+            << std::defaultfloat << rec.substeps << "\n";
   EXPECT_LE(rec.e1p_theta, 1e-5);
   EXPECT_LE(rec.e2p_theta, 1e-5);
+  // Steady tracking near rank loss (most of this path) needs no sub-steps: the adaptive rule
+  // adds them only in transients, so the mean stays close to one kinematics pass per period.
+  EXPECT_LE(rec.substeps, 1.1);
   EXPECT_TRUE(rec.finite && pap.finite);
 }
 

@@ -120,6 +120,38 @@ Scalar adaptive_damping(Scalar sigma_min, Scalar sigma_0, Scalar mu_max) {
   return mu_max * mu_max * (Scalar(1) - r * r);
 }
 
+/// Solves A x = r for a symmetric 3x3 A: closed-form Cholesky when A is positive definite (the
+/// damped N N^T almost always is), pivoted LDLT otherwise (semi-definite, undamped).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> solve_symmetric3(const Eigen::Matrix<Scalar, 3, 3>& A,
+                                             const Eigen::Matrix<Scalar, 3, 1>& r) {
+  using std::sqrt;
+  // Relative pivot floor: below it the factor loses every digit, so leave it to LDLT.
+  const Scalar floor = Scalar(64) * Eigen::NumTraits<Scalar>::epsilon() * A.diagonal().maxCoeff();
+  const Scalar l00 = A(0, 0) > floor ? sqrt(A(0, 0)) : Scalar(0);
+  if (l00 > Scalar(0)) {
+    const Scalar l10 = A(1, 0) / l00, l20 = A(2, 0) / l00;
+    const Scalar d1 = A(1, 1) - l10 * l10;
+    if (d1 > floor) {
+      const Scalar l11 = sqrt(d1);
+      const Scalar l21 = (A(2, 1) - l20 * l10) / l11;
+      const Scalar d2 = A(2, 2) - l20 * l20 - l21 * l21;
+      if (d2 > floor) {
+        const Scalar l22 = sqrt(d2);
+        // Forward then back substitution with L L^T.
+        const Scalar y0 = r[0] / l00, y1 = (r[1] - l10 * y0) / l11;
+        const Scalar y2 = (r[2] - l20 * y0 - l21 * y1) / l22;
+        Eigen::Matrix<Scalar, 3, 1> x;
+        x[2] = y2 / l22;
+        x[1] = (y1 - l21 * x[2]) / l11;
+        x[0] = (y0 - l10 * x[1] - l20 * x[2]) / l00;
+        return x;
+      }
+    }
+  }
+  return A.ldlt().solve(r);
+}
+
 /// Result of reduced_control_law().
 template <typename Scalar>
 struct ReducedSolve {
@@ -144,7 +176,7 @@ ReducedSolve<Scalar> reduced_control_law(const Eigen::MatrixBase<NMat>& N,
   Eigen::Matrix<Scalar, 3, 1> r = k * V + W;
   r.noalias() -= N * u;
   NNt.diagonal().array() += out.damping;
-  const Eigen::Matrix<Scalar, 3, 1> x = NNt.ldlt().solve(r);
+  const Eigen::Matrix<Scalar, 3, 1> x = solve_symmetric3<Scalar>(NNt, r);
   rate = u;
   rate.noalias() += N.transpose() * x;
   return out;

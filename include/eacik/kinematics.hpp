@@ -82,7 +82,9 @@ class DualArmKinematics {
     Vector3 translation;
     Vector3 axis;  // unit, this joint's frame
     Motion motion;
-    Scalar sign;  // -1 when an axis-aligned joint points along the negative axis
+    Scalar sign;     // -1 when an axis-aligned joint points along the negative axis
+    bool rotated;    // rotation is not exactly the identity (most URDF placements are)
+    bool displaced;  // translation is not exactly zero
   };
   struct Pose {
     Matrix3 R;
@@ -124,6 +126,9 @@ typename DualArmKinematics<NB, NA, Scalar>::Segment DualArmKinematics<NB, NA, Sc
   s.translation = placement.translation.cast<Scalar>();
   s.axis = joint.axis.cast<Scalar>();
   s.sign = Scalar(1);
+  // Exact comparisons: only a placement that is exactly the identity may be skipped.
+  s.rotated = placement.rotation != Eigen::Matrix3d::Identity();
+  s.displaced = placement.translation != Eigen::Vector3d::Zero();
   if (joint.type == JointType::Prismatic) {
     s.motion = Motion::Slide;
     return s;
@@ -226,8 +231,8 @@ typename DualArmKinematics<NB, NA, Scalar>::Tip DualArmKinematics<NB, NA, Scalar
 template <int NB, int NA, typename Scalar>
 typename DualArmKinematics<NB, NA, Scalar>::Vector3 DualArmKinematics<NB, NA, Scalar>::advance(
     const Segment& s, Scalar q, Pose& pose, Vector3& origin) {
-  pose.p.noalias() += pose.R * s.translation;
-  pose.R = pose.R * s.rotation;
+  if (s.displaced) pose.p.noalias() += pose.R * s.translation;
+  if (s.rotated) pose.R = pose.R * s.rotation;
   origin = pose.p;
   using std::cos;
   using std::sin;

@@ -44,8 +44,12 @@ struct SolverParams {
   Integrator integrator = Integrator::AdamsBashforthMoulton;  ///< the paper's multistep method
   int substeps = 1;      ///< integration sub-steps per period, each with fresh kinematics [-]
   int max_substeps = 1;  ///< > substeps: adaptive, this many in large transients or rank loss
-  double substep_error = 1e-2;     ///< adaptive sub-steps when max eps exceeds this [w]
-  double substep_singular = 0.15;  ///< ... or when sigma_min(N) is below this (EAC-IK only) [-]
+  double substep_error = 1e-2;         ///< adaptive sub-steps when max eps exceeds this [w]
+  double substep_singular = 0.15;      ///< ... or when sigma_min(N) is below this (EAC-IK only) [-]
+  double substep_singular_step = 0.5;  ///< ... and its correction would move a hand by more
+                                       ///< than this fraction of max eps in one period [-]
+  double substep_singular_floor = 1e-6;  ///< ... and max eps is above this (1 um: no sub-steps
+                                         ///< are spent on errors below any robot's precision) [w]
 
   double reduced_singular_threshold = 1e-2;  ///< sigma_0 on sigma_min(N) for damping [-]
   double reduced_max_damping = 1e-2;         ///< mu_max of the 3x3 solve (N N^T + mu^2 I) [-]
@@ -106,6 +110,8 @@ struct SolverParams {
     }
     non_negative("substep_error", substep_error);
     non_negative("substep_singular", substep_singular);
+    non_negative("substep_singular_step", substep_singular_step);
+    non_negative("substep_singular_floor", substep_singular_floor);
     positive("reduced_singular_threshold", reduced_singular_threshold);
     non_negative("reduced_max_damping", reduced_max_damping);
     non_negative("arm_damping", arm_damping);

@@ -190,6 +190,23 @@ class DualArmIk {
   bool input_valid(const Input& in) const;
   void hold(Output& out) const;
   Scalar activation(Scalar e) const;
+  // Arm k's columns J1k of its task Jacobian, and arm k's part of a joint vector: compile-time
+  // sized when NA is, so that the small products stay out of Eigen's general GEMM.
+  auto arm_jacobian(int k) const {
+    if constexpr (NA == Eigen::Dynamic) {
+      return J_[k].rightCols(k == 0 ? na1_ : na2_);
+    } else {
+      return J_[k].template rightCols<NA>();
+    }
+  }
+  template <typename Vec>
+  static auto arm_part(Vec& v, int k, int na1, int na2) {
+    if constexpr (NA == Eigen::Dynamic) {
+      return v.segment(k == 0 ? 0 : na1, k == 0 ? na1 : na2);
+    } else {
+      return v.template segment<NA>(k == 0 ? 0 : na1);
+    }
+  }
 
   Kinematics kin_;
   SolverParams params_;
@@ -204,13 +221,15 @@ class DualArmIk {
 
   // Workspace (sized at construction).
   std::array<Tip, 2> tip_;
-  std::array<TaskJacobian, 2> J_;  // task Jacobians in the orientation convention
-  std::array<Vector6, 2> E_, a_;   // errors and a_k = Ykr' - J2k thb'
-  std::array<Eigen::LDLT<Matrix6>, 2> arm_ldlt_;
+  std::array<TaskJacobian, 2> J_;                 // task Jacobians in the orientation convention
+  std::array<Vector6, 2> E_, a_;                  // errors and a_k = Ykr' - J2k thb'
+  std::array<Eigen::LLT<Matrix6>, 2> arm_llt_;    // J1k J1k^T + lambda^2 I: SPD for lambda > 0
+  std::array<Eigen::LDLT<Matrix6>, 2> arm_ldlt_;  // fallback when lambda = 0 and J1k loses rank
+  std::array<bool, 2> arm_pd_{{true, true}};      // arm_llt_ holds the factor
   std::array<Vector6, 2> arm_rhs_;
   TorsoVector qb_, qb_rate_;
   ArmVector q1_, q2_;
-  JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_;
+  JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_, correction_;
   ReducedMatrix N_;
   // The 12-row stacked system, only in the baselines (it is costly to compile and to hold).
   struct StackedWork {
@@ -276,13 +295,15 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
     E_[k].setZero();
     a_[k].setZero();
     arm_rhs_[k].setZero();
+    arm_llt_[k].compute(Matrix6::Identity());
     arm_ldlt_[k].compute(Matrix6::Identity());
   }
   qb_.setZero(nb_);
   qb_rate_.setZero(nb_);
   q1_.setZero(na1_);
   q2_.setZero(na2_);
-  for (JointVector* v : {&u_, &z_, &rate_, &rate2_, &theta_pred_, &f_star_, &theta_start_}) {
+  for (JointVector* v :
+       {&u_, &z_, &rate_, &rate2_, &theta_pred_, &f_star_, &theta_start_, &correction_}) {
     v->setZero(n_);
   }
   for (auto& h : history_) h.setZero(n_);
@@ -396,14 +417,22 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
       params_.posture_gain > 0 || params_.limit_avoidance_gain > 0 || in.secondary != nullptr;
   if (!params_.feedforward && !objective) return;
   const Scalar lambda2 = Scalar(params_.arm_damping * params_.arm_damping);
-  const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
   for (int k = 0; k < 2; ++k) {
-    const auto J1 = J_[k].rightCols(size[k]);
+    const auto J1 = arm_jacobian(k);
     Matrix6 A;
     A.noalias() = J1 * J1.transpose();
     A.diagonal().array() += lambda2;
-    arm_ldlt_[k].compute(A);
+    arm_llt_[k].compute(A);
+    arm_pd_[k] = arm_llt_[k].info() == Eigen::Success;
+    if (!arm_pd_[k]) arm_ldlt_[k].compute(A);
   }
+  const auto arm_solve = [this](int k, Vector6& x) {
+    if (arm_pd_[k]) {
+      arm_llt_[k].solveInPlace(x);
+    } else {
+      x = arm_ldlt_[k].solve(x);
+    }
+  };
   if (objective) {
     // Secondary objectives, then projected through each arm's task null space (I - J1k+ J1k):
     // N's own null space holds hand motions (method.md §9), so unprojected they move the hands.
@@ -424,10 +453,10 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
     }
     if (in.secondary) z_ += *in.secondary;
     for (int k = 0; k < 2; ++k) {
-      const auto J1 = J_[k].rightCols(size[k]);
-      auto zk = z_.segment(offset[k], size[k]);
+      const auto J1 = arm_jacobian(k);
+      auto zk = arm_part(z_, k, na1_, na2_);
       arm_rhs_[k].noalias() = J1 * zk;
-      arm_rhs_[k] = arm_ldlt_[k].solve(arm_rhs_[k]);
+      arm_solve(k, arm_rhs_[k]);
       zk.noalias() -= J1.transpose() * arm_rhs_[k];
     }
     u += z_;
@@ -435,9 +464,10 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
   if (params_.feedforward) {
     // Per-arm reference feedforward blkdiag(J11+, J12+)(Yr' - J2 thb') (damped).
     for (int k = 0; k < 2; ++k) {
-      const auto J1 = J_[k].rightCols(size[k]);
-      arm_rhs_[k] = arm_ldlt_[k].solve(a_[k]);
-      u.segment(offset[k], size[k]).noalias() += J1.transpose() * arm_rhs_[k];
+      const auto J1 = arm_jacobian(k);
+      arm_rhs_[k] = a_[k];
+      arm_solve(k, arm_rhs_[k]);
+      arm_part(u, k, na1_, na2_).noalias() += J1.transpose() * arm_rhs_[k];
     }
   }
 }
@@ -446,8 +476,8 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, JointVector& rate,
                                                           Diagnostics& d) noexcept {
   const Scalar k = Scalar(params_.gain);
-  const auto J11 = J_[0].rightCols(na1_);
-  const auto J12 = J_[1].rightCols(na2_);
+  const auto J11 = arm_jacobian(0);
+  const auto J12 = arm_jacobian(1);
   if constexpr (kMethod == Method::EacIk) {
     const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
     const Scalar gamma = Scalar(params_.gamma);
@@ -473,10 +503,9 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
     Scalar mu2 = 0;
     if (params_.block_diagonal) {
       // The torso is given, so the stacked matrix is block diagonal: two 6 x na solves.
-      const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
       rate = u;
       for (int kk = 0; kk < 2; ++kk) {
-        const auto J1 = J_[kk].rightCols(size[kk]);
+        const auto J1 = arm_jacobian(kk);
         Matrix6 A;
         A.noalias() = J1 * J1.transpose();
         if constexpr (kMethod == Method::Dls) {
@@ -494,8 +523,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
           mu2 = std::max(mu2, m2);
         }
         Vector6 rk = rhs.template segment<6>(6 * kk);
-        rk.noalias() -= J1 * u.segment(offset[kk], size[kk]);
-        rate.segment(offset[kk], size[kk]).noalias() += J1.transpose() * A.ldlt().solve(rk);
+        rk.noalias() -= J1 * arm_part(u, kk, na1_, na2_);
+        arm_part(rate, kk, na1_, na2_).noalias() += J1.transpose() * A.ldlt().solve(rk);
       }
     } else {
       Stacked& S = stacked_.S;
@@ -629,11 +658,25 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   int m = params_.substeps;
   Scalar h = dt / Scalar(m);
   rates(theta_, Scalar(0), h, in, rate_, d);
-  // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): sub-steps.
-  const bool near_rank_loss =
-      kMethod == Method::EacIk && std::sqrt(double(d.min_singular)) < params_.substep_singular;
-  if (params_.max_substeps > m &&
-      (d.eps.maxCoeff() > Scalar(params_.substep_error) || near_rank_loss)) {
+  // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
+  // minimum-norm correction grows, and one step of it moves a hand across its error further
+  // than the error itself (a second-order term no norm sees). Sub-steps then, and in large
+  // transients; not in steady tracking.
+  const Scalar eps_max = d.eps.maxCoeff();
+  bool near_rank_loss = false;
+  if (kMethod == Method::EacIk && params_.max_substeps > m &&
+      eps_max > Scalar(params_.substep_singular_floor) &&
+      std::sqrt(double(d.min_singular)) < params_.substep_singular) {
+    const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
+    correction_ = rate_ - u_;
+    for (int k = 0; k < 2; ++k) {
+      Vector6 motion;
+      motion.noalias() = arm_jacobian(k) * arm_part(correction_, k, na1_, na2_);
+      near_rank_loss = near_rank_loss || dt * weighted_norm<Scalar>(motion, mp, ma) >
+                                             Scalar(params_.substep_singular_step) * eps_max;
+    }
+  }
+  if (params_.max_substeps > m && (eps_max > Scalar(params_.substep_error) || near_rank_loss)) {
     // Large transient or rank loss: more sub-steps (capped), with the rate re-limited for them.
     m = params_.max_substeps;
     h = dt / Scalar(m);
