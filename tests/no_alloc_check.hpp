@@ -19,7 +19,10 @@ extern std::atomic<long> g_allocations;
 template <typename S>
 void expect_no_allocation() {
   const auto& robot = eacik_test::PaperRobot::get();
-  for (eacik::SolverParams p : {eacik::SolverParams::paper(), eacik::SolverParams::recommended()}) {
+  eacik::SolverParams task_weighted = eacik::SolverParams::recommended();
+  task_weighted.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
+  for (eacik::SolverParams p :
+       {eacik::SolverParams::paper(), eacik::SolverParams::recommended(), task_weighted}) {
     p.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
     S ik(robot.model, robot.topo, p);
     const typename S::JointVector posture = eacik::paper::comfort_posture();

@@ -1,6 +1,7 @@
 // The ZNN and damped-least-squares baselines behind the same step interface.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 
@@ -78,6 +79,54 @@ TEST(Baselines, ZnnContractsTheStackedError) {
   znn.step(in, out);  // ... and after one step
   EXPECT_NEAR(out.diagnostics.eps[0] / e0, 1 - p.gain * p.dt, 0.01);
   EXPECT_NEAR(out.diagnostics.eps[1] / f0, 1 - p.gain * p.dt, 0.01);
+}
+
+// EAC-IK with the task-weighted right inverse, the per-arm feedforward, undamped J1k+ and a
+// vanishing gamma (C -> diag(lambda), so V' = -k V means eps' = -k eps) moves each hand along its
+// error at rate k: it is the ZNN law, to rounding, on the noisy Section 4 path. The 3x3 damping
+// is off: it acts when E1 and E2 happen to be near parallel, and ZNN has no such rank loss.
+TEST(Baselines, TaskWeightedEacIkWithVanishingGammaIsZnn) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  SolverParams pe = SolverParams::paper();
+  pe.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
+  pe.feedforward = true;
+  pe.arm_damping = 0.0;
+  pe.gamma = 1e-9;
+  pe.reduced_max_damping = 0.0;
+  eacik::EacIk<3, 8> eac(robot.model, robot.topo, pe);
+  eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, SolverParams::paper());
+  eacik::EacIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
+  eacik::EacIk<3, 8>::ArmVector q1 = q0.head<8>(), q2 = q0.tail<8>();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  const auto res =
+      eac.solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0)),
+                       eacik::paper::to_pose_reference(eacik::paper::section4(1, 0)), q1, q2);
+  ASSERT_TRUE(res.converged) << res.message;
+  eac.reset(q1, q2);
+  znn.reset(q1, q2);
+  eacik::paper::ReferenceNoise noise(eacik::paper::section4, 2.0, 1e-3, 55.0, 1);
+  auto ie = eac.make_input();
+  auto iz = znn.make_input();
+  auto oe = eac.make_output();
+  auto oz = znn.make_output();
+  double worst = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double t = i * 1e-3;
+    eacik::paper::torso(t, qb, qbd);
+    ie.torso_position = iz.torso_position = qb;
+    ie.torso_velocity = iz.torso_velocity = qbd;
+    for (int k = 0; k < 2; ++k) {
+      auto r = eacik::paper::section4(k, t);
+      noise.apply(k, r);
+      ie.reference[k] = iz.reference[k] = eacik::paper::to_pose_reference(r);
+    }
+    eac.step(ie, oe);
+    znn.step(iz, oz);
+    worst = std::max(worst, (oe.command_position - oz.command_position).cwiseAbs().maxCoeff());
+  }
+  std::cout << "max |theta_c(EAC-IK task-weighted) - theta_c(ZNN)| over 2 s: " << worst << " rad\n";
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Baselines, TrackTheSection4PathWithinTheLimits) {

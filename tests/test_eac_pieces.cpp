@@ -137,6 +137,38 @@ TEST(ControlLaw, SolvesTheReducedSystemAndKeepsNullSpaceInputOutOfIt) {
   }
 }
 
+// The weighted right inverse B (N B)^-1, B = P N^T: the same reduced system is solved (V' = -k V),
+// with B = N^T it is the minimum-norm law, and the correction is the least in the P^-1 norm.
+TEST(ControlLaw, WeightedRightInverseSolvesTheSameReducedSystem) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, 3, 16> N;
+    Eigen::Matrix<double, 16, 16> G;
+    for (int i = 0; i < N.size(); ++i) N.data()[i] = n(rng);
+    for (int i = 0; i < G.size(); ++i) G.data()[i] = n(rng);
+    const Eigen::Matrix<double, 16, 16> P = G * G.transpose() / 16.0;
+    const Vector3d V(0.01, 0.02, 0.003), W(n(rng), n(rng), n(rng));
+    Eigen::Matrix<double, 16, 1> u, rate, rate_nt, rate_mn;
+    for (int i = 0; i < 16; ++i) u[i] = n(rng);
+    const Eigen::Matrix<double, 16, 3> B = P * N.transpose();
+    const auto s =
+        eacik::weighted_reduced_control_law<double>(N, B, V, W, u, 150.0, 1e-2, 1e-2, rate);
+    ASSERT_EQ(s.damping, 0.0) << "well-conditioned N P N^T must not be damped";
+    EXPECT_MAT_NEAR((N * rate).eval(), (150.0 * V + W).eval(), 1e-9);
+    // Least P^-1 norm: the correction is P^-1-orthogonal to every null-space direction of N.
+    const Eigen::FullPivLU<Eigen::Matrix<double, 3, 16>> lu(N);
+    const Eigen::MatrixXd K = lu.kernel();
+    const Eigen::Matrix<double, 16, 1> c = rate - u;
+    EXPECT_LT((K.transpose() * P.ldlt().solve(c)).cwiseAbs().maxCoeff(), 1e-9 * c.norm());
+    // B = N^T: the minimum-norm law of eq. (24).
+    const Eigen::Matrix<double, 16, 3> Nt = N.transpose();
+    eacik::weighted_reduced_control_law<double>(N, Nt, V, W, u, 150.0, 1e-2, 1e-2, rate_nt);
+    eacik::reduced_control_law<double>(N, V, W, u, 150.0, 1e-2, 1e-2, rate_mn);
+    EXPECT_MAT_NEAR(rate_nt, rate_mn, 1e-10);
+  }
+}
+
 TEST(ControlLaw, SurvivesRankLossAndZeroError) {
   Eigen::Matrix<double, 3, 16> N = Eigen::Matrix<double, 3, 16>::Random();
   N.row(2) = N.row(0) - N.row(1);  // E1 || E2 makes rows dependent

@@ -47,15 +47,16 @@ inline const char* name(MethodId m) {
 
 /// Command-line options shared by the programs (each program accepts a subset).
 struct Options {
-  double duration = 40.0;  ///< run length [s]
-  double snr = 55.0;       ///< SNR of the pose-reference noise [dB]; inf = no noise
-  unsigned seed = 1;       ///< noise seed
-  double gamma = 100.0;    ///< competition intensity [1/w] (all methods get it; only EAC uses it)
-  double gain = 150.0;     ///< k [1/s]
-  std::string integrator;  ///< "" = each method's own, else euler | abm for all
-  int repeats = 3;         ///< runs per method for the step time
-  int threads = 2;         ///< worker threads
-  std::string out;         ///< output directory
+  double duration = 40.0;   ///< run length [s]
+  double snr = 55.0;        ///< SNR of the pose-reference noise [dB]; inf = no noise
+  unsigned seed = 1;        ///< noise seed
+  double gamma = 100.0;     ///< competition intensity [1/w] (all methods get it; only EAC uses it)
+  double gain = 150.0;      ///< k [1/s]
+  std::string integrator;   ///< "" = each method's own, else euler | abm for all
+  std::string eac_inverse;  ///< "" = min_norm (the paper's N+), or task_weighted, for EAC-IK
+  int repeats = 3;          ///< runs per method for the step time
+  int threads = 2;          ///< worker threads
+  std::string out;          ///< output directory
 };
 
 /// Parses `--key value` options listed in `allowed`; prints `usage` on --help (returns false,
@@ -79,6 +80,7 @@ inline bool parse_options(int argc, char** argv, const std::set<std::string>& al
       if (key == "--gamma") o.gamma = std::stod(v);
       if (key == "--gain") o.gain = std::stod(v);
       if (key == "--integrator") o.integrator = v;
+      if (key == "--eac-inverse") o.eac_inverse = v;
       if (key == "--repeats") o.repeats = std::stoi(v);
       if (key == "--threads") o.threads = std::stoi(v);
       if (key == "--out") o.out = v;
@@ -88,6 +90,9 @@ inline bool parse_options(int argc, char** argv, const std::set<std::string>& al
     if (o.threads < 1) throw std::invalid_argument("--threads must be at least 1");
     if (!o.integrator.empty() && o.integrator != "euler" && o.integrator != "abm") {
       throw std::invalid_argument("--integrator must be euler or abm");
+    }
+    if (!o.eac_inverse.empty() && o.eac_inverse != "min_norm" && o.eac_inverse != "task_weighted") {
+      throw std::invalid_argument("--eac-inverse must be min_norm or task_weighted");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n\n%s", e.what(), usage.c_str());
@@ -108,6 +113,7 @@ inline eacik::SolverParams params_for(MethodId m, const Options& o) {
     p.integrator = eacik::Integrator::AdamsBashforthMoulton;
     p.max_substeps = p.substeps;  // a multistep method needs a fixed step
   }
+  if (o.eac_inverse == "task_weighted") p.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
   return p;
 }
 
@@ -435,6 +441,8 @@ inline std::string options_help(const Options& d) {
       "  --gain K          gain k [1/s] (default %g)\n"
       "  --integrator I    euler | abm for every method (default: each method's own:\n"
       "                    abm for eac_paper/znn/dls, euler+substeps for eac_recommended)\n"
+      "  --eac-inverse I   min_norm (the paper's N+, default) | task_weighted: right\n"
+      "                    inverse of N in both EAC-IK methods (docs/solver.md)\n"
       "  --threads N       worker threads (default %d)\n"
       "  --out DIR         output directory (default %s)\n",
       d.duration, d.seed, d.gain, d.threads, d.out.c_str());
@@ -474,7 +482,7 @@ inline int table_main(int argc, char** argv, const TableProgram& p) {
   int code = 0;
   if (!parse_options(argc, argv,
                      {"--duration", "--snr", "--seed", "--gamma", "--gain", "--integrator",
-                      "--repeats", "--threads", "--out"},
+                      "--eac-inverse", "--repeats", "--threads", "--out"},
                      usage, o, code)) {
     return code;
   }
@@ -534,8 +542,8 @@ inline int sweep_main(int argc, char** argv, const SweepProgram& p) {
   const std::string usage =
       std::string("usage: ") + p.name + " [options]\n" + p.description + options_help(o);
   int code = 0;
-  std::set<std::string> allowed{"--duration",   "--seed",    "--gain",
-                                "--integrator", "--threads", "--out"};
+  std::set<std::string> allowed{"--duration",    "--seed",    "--gain", "--integrator",
+                                "--eac-inverse", "--threads", "--out"};
   allowed.insert(std::string(p.param) == "snr" ? "--gamma" : "--snr");
   if (!parse_options(argc, argv, allowed,
                      usage + (std::string(p.param) == "snr"

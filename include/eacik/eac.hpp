@@ -182,4 +182,32 @@ ReducedSolve<Scalar> reduced_control_law(const Eigen::MatrixBase<NMat>& N,
   return out;
 }
 
+/// Control law (eq. 24) with a weighted right inverse of N: thd = u + B (N B + mu^2 I)^-1 (k V + W
+/// - N u), B = P N^T for a symmetric positive semi-definite joint metric P (P = I is
+/// reduced_control_law()). Undamped, N thd = k V + W, so V' = -k V holds as with N+ (eq. 22, 24);
+/// mu from adaptive_damping() on the smallest singular value of N B.
+template <typename Scalar, typename NMat, typename BMat, typename UVec, typename RateVec>
+ReducedSolve<Scalar> weighted_reduced_control_law(const Eigen::MatrixBase<NMat>& N,
+                                                  const Eigen::MatrixBase<BMat>& B,
+                                                  const Eigen::Matrix<Scalar, 3, 1>& V,
+                                                  const Eigen::Matrix<Scalar, 3, 1>& W,
+                                                  const Eigen::MatrixBase<UVec>& u, Scalar k,
+                                                  Scalar sigma_0, Scalar mu_max,
+                                                  Eigen::MatrixBase<RateVec>& rate) {
+  using std::sqrt;
+  ReducedSolve<Scalar> out;
+  Eigen::Matrix<Scalar, 3, 3> A;
+  A.noalias() = N.lazyProduct(B);
+  A = (Scalar(0.5) * (A + A.transpose())).eval();  // N P N^T, symmetric up to rounding
+  out.min_singular = smallest_eigenvalue<Scalar>(A);
+  out.damping = adaptive_damping<Scalar>(sqrt(out.min_singular), sigma_0, mu_max);
+  Eigen::Matrix<Scalar, 3, 1> r = k * V + W;
+  r.noalias() -= N * u;
+  A.diagonal().array() += out.damping;
+  const Eigen::Matrix<Scalar, 3, 1> x = solve_symmetric3<Scalar>(A, r);
+  rate = u;
+  rate.noalias() += B * x;
+  return out;
+}
+
 }  // namespace eacik

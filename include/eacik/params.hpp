@@ -17,6 +17,13 @@ enum class Integrator {
                           ///< passes)
 };
 
+/// Right inverse of N in the EAC-IK law (eq. 24).
+enum class ReducedInverse {
+  MinimumNorm,   ///< N+ = N^T (N N^T)^-1, the paper's: least joint speed
+  TaskWeighted,  ///< P N^T (N P N^T)^-1, P = blkdiag(J1k+ M^-1 J1k+^T): each hand moves along its
+                 ///< error direction (an extension, docs/solver.md)
+};
+
 /// ZNN activation function Phi applied to the stacked error (method.md §8).
 enum class Activation {
   Linear,        ///< Phi(e) = e
@@ -53,6 +60,7 @@ struct SolverParams {
 
   double reduced_singular_threshold = 1e-2;  ///< sigma_0 on sigma_min(N) for damping [-]
   double reduced_max_damping = 1e-2;         ///< mu_max of the 3x3 solve (N N^T + mu^2 I) [-]
+  ReducedInverse reduced_inverse = ReducedInverse::MinimumNorm;  ///< right inverse of N (eq. 24)
 
   bool feedforward = false;   ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
   double arm_damping = 1e-3;  ///< damping of the per-arm J1k+ for u and its projector [-]

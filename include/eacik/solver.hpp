@@ -122,7 +122,8 @@ class DualArmIk {
     Vector3 eps = Vector3::Zero();     ///< weighted norms eps1, eps2, eps3 (eq. 7) [w]
     Vector3 lambda = Vector3::Zero();  ///< competition weights (eq. 10) [-]
     Vector3 cost = Vector3::Zero();    ///< V (eq. 9) [w]
-    Scalar min_singular = 0;  ///< smallest singular value of N N^T (EAC) or J J^T (DLS) [-]
+    Scalar min_singular = 0;  ///< smallest eigenvalue of N N^T (EAC; N P N^T if TaskWeighted) or
+                              ///< J J^T (DLS) [-]
     Scalar damping = 0;       ///< mu^2 added in the solve [-]
     int substeps = 0;         ///< integration sub-steps used this period
     StepFlags flags;          ///< detail of the status
@@ -208,6 +209,16 @@ class DualArmIk {
     }
   }
 
+  // x <- (J1k J1k^T + lambda^2 I)^-1 x, with the factor secondary() computed this evaluation.
+  template <typename Rhs>
+  void arm_solve(int k, Eigen::MatrixBase<Rhs>& x) const {
+    if (arm_pd_[k]) {
+      arm_llt_[k].solveInPlace(x);
+    } else {
+      x.derived() = arm_ldlt_[k].solve(x.derived());
+    }
+  }
+
   Kinematics kin_;
   SolverParams params_;
   CommandShaper<Scalar> shaper_;
@@ -231,6 +242,7 @@ class DualArmIk {
   ArmVector q1_, q2_;
   JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_, correction_;
   ReducedMatrix N_;
+  Eigen::Matrix<Scalar, kJoints, 3> B_;  // P N^T of the task-weighted right inverse
   // The 12-row stacked system, only in the baselines (it is costly to compile and to hold).
   struct StackedWork {
     Stacked S;
@@ -308,6 +320,7 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
   }
   for (auto& h : history_) h.setZero(n_);
   N_.setZero(3, n_);
+  B_.setZero(n_, 3);
   if constexpr (kMethod != Method::EacIk) {
     stacked_.S.setZero(12, n_);
     stacked_.ldlt.compute(Matrix12::Identity());
@@ -415,7 +428,9 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
   u.setZero();
   const bool objective =
       params_.posture_gain > 0 || params_.limit_avoidance_gain > 0 || in.secondary != nullptr;
-  if (!params_.feedforward && !objective) return;
+  const bool task_weighted =
+      kMethod == Method::EacIk && params_.reduced_inverse == ReducedInverse::TaskWeighted;
+  if (!params_.feedforward && !objective && !task_weighted) return;
   const Scalar lambda2 = Scalar(params_.arm_damping * params_.arm_damping);
   for (int k = 0; k < 2; ++k) {
     const auto J1 = arm_jacobian(k);
@@ -426,13 +441,6 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
     arm_pd_[k] = arm_llt_[k].info() == Eigen::Success;
     if (!arm_pd_[k]) arm_ldlt_[k].compute(A);
   }
-  const auto arm_solve = [this](int k, Vector6& x) {
-    if (arm_pd_[k]) {
-      arm_llt_[k].solveInPlace(x);
-    } else {
-      x = arm_ldlt_[k].solve(x);
-    }
-  };
   if (objective) {
     // Secondary objectives, then projected through each arm's task null space (I - J1k+ J1k):
     // N's own null space holds hand motions (method.md §9), so unprojected they move the hands.
@@ -487,9 +495,28 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
     const Vector6 n12 = normalized_gradient<Scalar>(d.e12, d.eps[2], mp, ma);
     Vector3 W;
     reduced_system<Scalar>(C, n1, n2, n12, J11, J12, a_[0], a_[1], N_, W);  // eq. (23)
-    const ReducedSolve<Scalar> solve = reduced_control_law<Scalar>(         // eq. (24)
-        N_, d.cost, W, u, k, Scalar(params_.reduced_singular_threshold),
-        Scalar(params_.reduced_max_damping), rate);
+    const Scalar sigma_0 = Scalar(params_.reduced_singular_threshold);
+    const Scalar mu_max = Scalar(params_.reduced_max_damping);
+    ReducedSolve<Scalar> solve;
+    if (params_.reduced_inverse == ReducedInverse::TaskWeighted) {
+      // B = P N^T, P = blkdiag(J1k+ M^-1 J1k+^T), J1k+ = J1k^T (J1k J1k^T + l^2 I)^-1 (factored
+      // in secondary()): the hands move along M^-1 N_E^T C^T x, in the span of [E1; 0], [0; E2]
+      // and [E12; -E12].
+      const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
+      for (int kk = 0; kk < 2; ++kk) {
+        const auto J1 = arm_jacobian(kk);
+        Eigen::Matrix<Scalar, 6, 3> T;
+        T.noalias() = J1 * N_.middleCols(offset[kk], size[kk]).transpose();
+        arm_solve(kk, T);
+        T.template topRows<3>() /= mp;
+        T.template bottomRows<3>() /= ma;
+        arm_solve(kk, T);
+        B_.middleRows(offset[kk], size[kk]).noalias() = J1.transpose() * T;
+      }
+      solve = weighted_reduced_control_law<Scalar>(N_, B_, d.cost, W, u, k, sigma_0, mu_max, rate);
+    } else {
+      solve = reduced_control_law<Scalar>(N_, d.cost, W, u, k, sigma_0, mu_max, rate);  // eq. (24)
+    }
     d.min_singular = solve.min_singular;
     d.damping = solve.damping;
     d.flags.damped = d.flags.damped || solve.damping > Scalar(0);
