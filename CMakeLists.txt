@@ -10,6 +10,8 @@ option(EACIK_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL}
 option(EACIK_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(EACIK_WERROR "Treat warnings as errors on eacik's own targets" ${PROJECT_IS_TOP_LEVEL})
 option(EACIK_BUILD_FUZZERS "Build the libFuzzer harness in fuzz/ (Clang only)" OFF)
+set(EACIK_SANITIZE OFF CACHE STRING
+    "Sanitizers for eacik's own targets, as for -fsanitize= (e.g. address,undefined); OFF for none")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -20,6 +22,18 @@ find_package(urdfdom REQUIRED)
 # Warnings for the project's own targets only (never pushed onto users).
 add_library(eacik_warnings INTERFACE)
 target_compile_options(eacik_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${EACIK_WERROR}>:-Werror>)
+
+# Sanitizers (EACIK_SANITIZE, the `asan` preset): compile and link flags for the same targets,
+# carried by eacik_warnings, which every project target links. Errors are fatal (no recovery).
+# System libraries (urdfdom, Orocos KDL, GoogleTest) stay uninstrumented.
+add_library(eacik_sanitizers INTERFACE)
+if(EACIK_SANITIZE)
+  set(EACIK_SANITIZE_FLAGS -fsanitize=${EACIK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_compile_options(eacik_sanitizers INTERFACE ${EACIK_SANITIZE_FLAGS})
+  target_link_options(eacik_sanitizers INTERFACE ${EACIK_SANITIZE_FLAGS})
+  message(STATUS "eacik: sanitizers ${EACIK_SANITIZE} on the project's targets")
+endif()
+target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 
 add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp)
 add_library(eacik::eacik ALIAS eacik)

@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages eacik needs, only those that are missing. Idempotent.
+# Usage: scripts/setup.sh [extra packages...]   (scripts/memcheck.sh adds valgrind)
 set -euo pipefail
 
+# clang-14 and libclang-rt-14-dev (libFuzzer) are for the fuzzer that scripts/test.sh runs.
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   python3-matplotlib
+  clang-14 libclang-rt-14-dev
+  "$@"
 )
 
 missing=()

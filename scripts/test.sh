@@ -1,9 +1,40 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds everything (Release) and runs the whole test suite.
+# Installs what is missing, then:
+#   1. builds everything (Release, build/) and runs the whole test suite (ctest);
+#   2. builds the library, tests and examples with AddressSanitizer + UndefinedBehaviorSanitizer
+#      (preset `asan`, build-asan/) and runs the whole test suite again under them;
+#   3. builds the libFuzzer harness (clang-14, build-fuzz/) and fuzzes the URDF loader for
+#      EACIK_FUZZ_SECONDS (default 60) seconds; any finding fails. Skipped, with a message, when
+#      clang-14 or its runtime (libclang-rt-14-dev) is missing, or when EACIK_FUZZ_SECONDS=0.
+# Each stage prints its wall time. See docs/reliability.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
+start=$SECONDS
+stage() { echo "== test.sh: $1 ($((SECONDS - start)) s so far)"; }
+
+stage "Release build"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build --parallel "$jobs"
+stage "Release ctest"
 ctest --test-dir build --output-on-failure --parallel "$jobs" --timeout 900
+
+# ASAN_OPTIONS and UBSAN_OPTIONS come from the test preset (CMakePresets.json).
+stage "ASan+UBSan build"
+cmake --preset asan
+cmake --build --preset asan --parallel "$jobs"
+stage "ASan+UBSan ctest"
+ctest --preset asan --parallel "$jobs"
+
+fuzz_seconds=${EACIK_FUZZ_SECONDS:-60}
+runtime_dir=$(clang++-14 -print-runtime-dir 2>/dev/null || true)
+if [ "$fuzz_seconds" = 0 ]; then
+  echo "test.sh: fuzzing skipped (EACIK_FUZZ_SECONDS=0)"
+elif ! command -v clang++-14 >/dev/null 2>&1 || ! ls "$runtime_dir"/libclang_rt.fuzzer-*.a >/dev/null 2>&1; then
+  echo "test.sh: fuzzing skipped: clang++-14 or libclang-rt-14-dev (libFuzzer) not installed"
+else
+  stage "libFuzzer build and ${fuzz_seconds} s run"
+  scripts/fuzz.sh "$fuzz_seconds"
+fi
+stage "done"

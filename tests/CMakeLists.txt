@@ -38,12 +38,20 @@ else()
                   "(install liborocos-kdl-dev, as scripts/setup.sh does)")
 endif()
 
-# The consumer project, configured and built against the installed package.
+# The consumer project, configured and built against the installed package with the same
+# compiler. In a sanitizer build the installed library is instrumented, so the consumer gets the
+# same -fsanitize flags (and runs under the sanitizers too).
+set(consumer_flags)
+if(EACIK_SANITIZE)
+  list(JOIN EACIK_SANITIZE_FLAGS " " consumer_flags)
+endif()
 add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
                  -DBUILD_TYPE=$<CONFIG>
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DCXX_FLAGS=${consumer_flags}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 600)
 
