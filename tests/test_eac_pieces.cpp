@@ -236,6 +236,21 @@ TEST(Shaper, SinusoidGainMatchesTheTransferFunction) {
   EXPECT_NEAR(shaper.gain(0.0), 1.0, 1e-15);
 }
 
+// A shaper far faster than the loop: the exact discretization first loses accuracy (scaling and
+// squaring a stiff 6x6 exponential), then overflows. Once, omega^2 * dt = inf made expm convert
+// an infinite log2 to int (undefined; NaN commands in practice). Now expm returns NaN there and
+// discretization_error() says so, which validate() turns into a ParameterError.
+TEST(Shaper, DiscretizationErrorIsSmallInRangeAndNaNOnOverflow) {
+  EXPECT_LT(eacik::CommandShaper<double>(2.0, 30.0, 1e-3).discretization_error(), 1e-12);
+  EXPECT_LT(eacik::CommandShaper<double>(2.0, 3e4, 1e-3).discretization_error(), 1e-6);
+  EXPECT_GT(eacik::CommandShaper<double>(2.0, 1e8, 1e-3).discretization_error(), 1e-4);
+  for (double w : {1e100, 1e154, 1e200, 1.7e308}) {
+    const eacik::CommandShaper<double> s(2.0, w, 1e-3);
+    EXPECT_TRUE(std::isnan(s.discretization_error())) << w;
+  }
+  EXPECT_TRUE(std::isnan(eacik::CommandShaper<double>(1e300, 1e3, 1e-3).discretization_error()));
+}
+
 // ---- Parameters -----------------------------------------------------------------------------
 
 void expect_invalid(const eacik::SolverParams& p, const std::string& needle) {
@@ -280,6 +295,15 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
   expect_invalid(with([](auto& p) { p.substeps = 0; }), "substeps = 0");
   expect_invalid(with([](auto& p) { p.max_substeps = 8; }), "max_substeps = 8");
   expect_invalid(with([](auto& p) { p.max_joint_speed = 0; }), "max_joint_speed = 0");
+  // Positive and finite, but beyond what the shaper's discretization over dt can represent.
+  expect_invalid(with([](auto& p) { p.shaper_frequency = 1e200; }), "shaper_frequency = 1e+200");
+  expect_invalid(with([](auto& p) { p.shaper_frequency = 1e8; }), "shaper_frequency = 100000000");
+  expect_invalid(with([](auto& p) {
+                   p.shaper_damping = 1e300;
+                   p.shaper_frequency = 1e3;
+                 }),
+                 "shaper's discretization");
+  EXPECT_NO_THROW(with([](auto& p) { p.shaper_frequency = 3e4; }).validate());  // omega dt = 30
 }
 
 }  // namespace

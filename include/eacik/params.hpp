@@ -7,6 +7,7 @@
 #include <string>
 
 #include "eacik/errors.hpp"
+#include "eacik/shaper.hpp"
 
 namespace eacik {
 
@@ -95,6 +96,18 @@ struct SolverParams {
     positive("shaper_frequency", shaper_frequency);
     positive("dt", dt);
     if (dt > 1.0) fail("dt", dt, "must be at most 1 s");
+    // The shaper's exact discretization over dt (shaper.hpp) must hold its equilibria; it does
+    // not for omega * dt beyond about 1e3 (and overflows, to NaN commands, for huge values).
+    if (const double e =
+            CommandShaper<double>(shaper_damping, shaper_frequency, dt).discretization_error();
+        !(e <= 1e-6)) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "with shaper_damping = " << shaper_damping << " and dt = " << dt
+          << ", the shaper's discretization is off by " << e
+          << " (more than 1e-6); keep shaper_frequency * dt well below 1e3";
+      fail("shaper_frequency", shaper_frequency, why.str().c_str());
+    }
     if (substeps < 1 || substeps > 1000) fail("substeps", substeps, "must be in [1, 1000]");
     if (max_substeps < substeps || max_substeps > 1000) {
       fail("max_substeps", max_substeps, "must be in [substeps, 1000]");

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 
 namespace eacik {
 
@@ -62,6 +63,32 @@ class CommandShaper {
     return sqrt((num_re * num_re + num_im * num_im) / (den_re * den_re + den_im * den_im));
   }
 
+  /// How far one period of the discretization is from the exact equilibria of eq. 31, each per
+  /// unit input: a constant theta held (theta_c = theta, theta_c' = 0) and a ramp tracked
+  /// (theta_c = theta, theta_c' = theta'). Rounding gives about 1e-13 at the paper's settings;
+  /// the error grows with omega * dt (at dt = 1 ms about 2e-7 at 1e3, 2e-5 at 1e4), NaN where the
+  /// matrix exponential overflows (omega^2 * dt or xi * omega * dt beyond about 1e150).
+  double discretization_error() const {
+    const double dt = double(dt_);
+    double a = 1, b = 0, c = 0, d = 1;
+    const auto step = [this](double& x1, double& x2, double theta0, double rate) {
+      Scalar y1(x1), y2(x2);
+      advance(y1, y2, Scalar(theta0), Scalar(rate));
+      x1 = double(y1);
+      x2 = double(y2);
+    };
+    step(a, b, 1.0, 0.0);  // unit step, at rest on it
+    step(c, d, 0.0, 1.0);  // unit ramp [rad/s], on it
+    using std::abs;
+    const double e[4] = {abs(a - 1), abs(b) * dt, abs(c - dt) / dt, abs(d - 1)};
+    double worst = 0;
+    for (double v : e) {
+      if (std::isnan(v)) return v;
+      if (v > worst) worst = v;
+    }
+    return worst;
+  }
+
   Scalar xi() const { return xi_; }            ///< damping ratio [-]
   Scalar omega() const { return omega_; }      ///< natural frequency [rad/s]
   Scalar dt() const { return dt_; }            ///< period [s]
@@ -71,6 +98,11 @@ class CommandShaper {
   // Matrix exponential by scaling and squaring with a Taylor series (6x6, once at construction).
   static Eigen::Matrix<double, 6, 6> expm(const Eigen::Matrix<double, 6, 6>& A) {
     const double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+    // Beyond this 2^squarings would overflow; a non-finite norm would be converted to int out of
+    // range (undefined). Both give a NaN result, which discretization_error() reports.
+    if (!(norm <= 1e300)) {
+      return Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
     int squarings = 0;
     if (norm > 0.25) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.25)));
     const Eigen::Matrix<double, 6, 6> S = A / std::pow(2.0, squarings);
