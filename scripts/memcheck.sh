@@ -22,6 +22,12 @@ cmake --build "$build" --parallel "$jobs"
 options="--tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect,possible"
 options+=" --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=99"
 options+=" --num-callers=40 --gen-suppressions=all"
+# test_no_alloc defines its own (counting, malloc-based) global operator new and delete. By
+# default valgrind replaces operator new in the executable but not the calls to free() that the
+# compiler inlined from the test's operator delete, and reports every such pair as mismatched.
+# Intercept the allocation functions of the system libraries only: the test's operators then run
+# as written (and count), and valgrind still sees every block through malloc and free.
+options+=" --soname-synonyms=somalloc=nouserintercepts"
 start=$SECONDS
 status=0
 ctest --test-dir "$build" -T memcheck --output-on-failure --parallel "$jobs" --timeout 7200 \
