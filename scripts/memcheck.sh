@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # valgrind memcheck over the test suite: every ctest test whose process is a project program (the
 # GoogleTest cases and the reproduction programs), on the Release build in build/. Not part of CI
-# (about two hours on 2 cores, see docs/reliability.md).
+# (45 min on the 2-core build machine while it ran other builds; see docs/reliability.md).
 #   BUILD_DIR=build  JOBS=$(nproc)  scripts/memcheck.sh [extra ctest flags, e.g. -R Urdf]
 # Any memcheck error or definite, indirect or possible leak makes valgrind exit 99, which fails
 # the test. Excluded: consumer_project and repro_check_* run `cmake -P` scripts (valgrind would
@@ -28,6 +28,7 @@ options+=" --num-callers=40 --gen-suppressions=all"
 # Intercept the allocation functions of the system libraries only: the test's operators then run
 # as written (and count), and valgrind still sees every block through malloc and free.
 options+=" --soname-synonyms=somalloc=nouserintercepts"
+rm -f "$build"/Testing/Temporary/MemoryChecker.*.log
 start=$SECONDS
 status=0
 ctest --test-dir "$build" -T memcheck --output-on-failure --parallel "$jobs" --timeout 7200 \
