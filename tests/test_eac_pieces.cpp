@@ -337,6 +337,10 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
     return p;
   };
   expect_invalid(with([](auto& p) { p.gamma = 0; }), "gamma = 0");
+  expect_invalid(with([](auto& p) { p.substep_stall_error = -1e-5; }),
+                 "substep_stall_error = -1e-05");
+  expect_invalid(with([](auto& p) { p.substep_stall_error = std::nan(""); }),
+                 "substep_stall_error = nan");
   expect_invalid(with([](auto& p) { p.gamma = -1; }), "gamma = -1");
   expect_invalid(with([](auto& p) { p.gain = 0; }), "gain = 0");
   expect_invalid(with([](auto& p) { p.shaper_damping = -2; }), "shaper_damping = -2");

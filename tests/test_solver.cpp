@@ -3,6 +3,7 @@
 // Every test runs for the fixed-size and run-time-size solvers and both orientation conventions.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -183,6 +184,18 @@ TYPED_TEST(Solver, StepSolvesTheReducedLawAndNullSpaceInputLeavesItUnchanged) {
     if (st != StepStatus::Ok) continue;  // a limit or damping shaped the rate: not this test
     const Eigen::Matrix<double, 16, 1> rate = out.ik_velocity;
     EXPECT_MAT_NEAR((N * rate).eval(), (p.gain * V + W).eval(), 1e-8 * (1 + W.norm()));
+    // With matched_decay the Euler gain is (1 - e^(-k dt))/dt: one step decays V by e^(-k dt).
+    {
+      SolverParams pm = p;
+      pm.matched_decay = true;
+      S ikm(robot.model, robot.topo, pm);
+      ikm.reset(sc.q1, sc.q2);
+      auto outm = ikm.make_output();
+      if (ikm.step(sc.in, outm) == StepStatus::Ok) {
+        const double kd = (1 - std::exp(-p.gain * p.dt)) / p.dt;
+        EXPECT_MAT_NEAR((N * outm.ik_velocity).eval(), (kd * V + W).eval(), 1e-8 * (1 + W.norm()));
+      }
+    }
     // A caller's secondary input is projected into the arms' task null spaces: N thd unchanged.
     typename S::JointVector z = 0.05 * S::JointVector::Random(16);
     sc.in.secondary = &z;
@@ -313,6 +326,47 @@ TYPED_TEST(Solver, ConvergesFromRandomInitialErrors) {
   EXPECT_LE(outcome[0].worst_time, 0.5);
   EXPECT_LE(outcome[0].max_speed_ratio, 1.0 + 1e-12);
   EXPECT_LE(outcome[1].max_speed_ratio, 1.0 + 1e-12);
+}
+
+// One of the random static cases above (the ninth) stalls near 1.5e-6 with single Euler steps of
+// the task-weighted law; the stall trigger sub-steps it below 1e-6 (docs/solver.md).
+TEST(SolverStall, TriggerSubStepsAStalledStaticCase) {
+  using S = eacik::PaperEacIk;
+  const PaperRobot& robot = PaperRobot::get();
+  std::mt19937 rng(71);
+  const S probe(robot.model, robot.topo);
+  Scenario<S> sc = random_scenario(probe, rng, 0.05, 0.1);
+  for (int c = 1; c <= 8; ++c) sc = random_scenario(probe, rng, 0.05, 0.1);
+  sc.in.torso_velocity.setZero();
+  for (auto& r : sc.in.reference) {
+    r.linear_velocity.setZero();
+    r.angular_velocity.setZero();
+  }
+  double final_eps[2] = {0, 0}, t_conv[2] = {-1, -1};
+  int stall_substepped[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    SolverParams p = SolverParams::recommended();
+    if (!with) p.substep_stall_error = 0;
+    S ik(robot.model, robot.topo, p);
+    ik.reset(sc.q1, sc.q2);
+    auto out = ik.make_output();
+    for (int i = 0; i < 500; ++i) {
+      const double before = i == 0 ? 1.0 : out.diagnostics.eps.maxCoeff();
+      ik.step(sc.in, out);
+      const double eps = out.diagnostics.eps.maxCoeff();
+      if (out.diagnostics.substeps > 1 && eps < 1e-5 && before < 1e-5) ++stall_substepped[with];
+      if (t_conv[with] < 0 && eps < 1e-6) t_conv[with] = (i + 1) * 1e-3;
+      final_eps[with] = eps;
+    }
+  }
+  std::cout << "[ figures  ] stalled case: without the stall trigger max eps " << std::scientific
+            << std::setprecision(2) << final_eps[0] << " after 0.5 s; with it below 1e-6 after "
+            << std::defaultfloat << t_conv[1] << " s, " << stall_substepped[1]
+            << " periods sub-stepped below 1e-5\n";
+  EXPECT_EQ(stall_substepped[0], 0);
+  EXPECT_GT(stall_substepped[1], 0);
+  EXPECT_GT(t_conv[1], 0);
+  EXPECT_LE(t_conv[1], 0.5);
 }
 
 // The Section 4 path, noise-free: with feedforward the mean position error at theta is below

@@ -53,7 +53,7 @@ struct Options {
   double gamma = 100.0;     ///< competition intensity [1/w] (all methods get it; only EAC uses it)
   double gain = 150.0;      ///< k [1/s]
   std::string integrator;   ///< "" = each method's own, else euler | abm for all
-  std::string eac_inverse;  ///< "" = min_norm (the paper's N+), or task_weighted, for EAC-IK
+  std::string eac_inverse;  ///< "" = each method's own, else min_norm | task_weighted for EAC-IK
   int repeats = 3;          ///< runs per method for the step time
   int threads = 2;          ///< worker threads
   std::string out;          ///< output directory
@@ -114,6 +114,7 @@ inline eacik::SolverParams params_for(MethodId m, const Options& o) {
     p.max_substeps = p.substeps;  // a multistep method needs a fixed step
   }
   if (o.eac_inverse == "task_weighted") p.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
+  if (o.eac_inverse == "min_norm") p.reduced_inverse = eacik::ReducedInverse::MinimumNorm;
   return p;
 }
 
@@ -441,8 +442,9 @@ inline std::string options_help(const Options& d) {
       "  --gain K          gain k [1/s] (default %g)\n"
       "  --integrator I    euler | abm for every method (default: each method's own:\n"
       "                    abm for eac_paper/znn/dls, euler+substeps for eac_recommended)\n"
-      "  --eac-inverse I   min_norm (the paper's N+, default) | task_weighted: right\n"
-      "                    inverse of N in both EAC-IK methods (docs/solver.md)\n"
+      "  --eac-inverse I   min_norm (the paper's N+) | task_weighted: right inverse of N\n"
+      "                    in both EAC-IK methods (default: each method's own: min_norm\n"
+      "                    for eac_paper, task_weighted for eac_recommended; docs/solver.md)\n"
       "  --threads N       worker threads (default %d)\n"
       "  --out DIR         output directory (default %s)\n",
       d.duration, d.seed, d.gain, d.threads, d.out.c_str());

@@ -56,6 +56,9 @@ struct SolverParams {
   double substep_singular = 0.15;      ///< ... or when sigma_min(N) is below this (EAC-IK only) [-]
   double substep_singular_step = 0.5;  ///< ... and its correction would move a hand by more
                                        ///< than this fraction of max eps in one period [-]
+  double substep_stall_error = 0.0;    ///< ... or when max eps is below this (and above the floor)
+                                       ///< and the last period did not reduce it by half the law's
+                                       ///< decay; then until it leaves that band (0 = off) [w]
   double substep_singular_floor = 1e-6;  ///< ... and max eps is above this (1 um: no sub-steps
                                          ///< are spent on errors below any robot's precision) [w]
 
@@ -63,8 +66,11 @@ struct SolverParams {
   double reduced_max_damping = 1e-2;         ///< mu_max of the 3x3 solve (N N^T + mu^2 I) [-]
   ReducedInverse reduced_inverse = ReducedInverse::MinimumNorm;  ///< right inverse of N (eq. 24)
 
-  bool feedforward = false;   ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
-  double arm_damping = 1e-3;  ///< damping of the per-arm J1k+ for u and its projector [-]
+  bool matched_decay = false;  ///< Euler: gain (1 - e^(-k h))/h for a step of h [s], so that
+                               ///< one step decays errors by e^(-k h) as V' = -kV (eq. 24) does
+                               ///< (Adams-Bashforth-Moulton steps do already; not applied there)
+  bool feedforward = false;    ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
+  double arm_damping = 1e-3;   ///< damping of the per-arm J1k+ for u and its projector [-]
   double posture_gain =
       0.0;  ///< secondary: k_p (pi/range_i)^2 (q* - q)_i, projected [1/s]; 0 = off
   double limit_avoidance_gain = 0.0;  ///< secondary: -k_l grad H(q), projected [rad/s]; 0 = off
@@ -86,8 +92,11 @@ struct SolverParams {
   static SolverParams recommended() {
     SolverParams p;
     p.integrator = Integrator::Euler;
-    p.feedforward = true;
+    p.matched_decay = true;
     p.max_substeps = 10;
+    p.substep_stall_error = 1e-5;
+    p.reduced_inverse = ReducedInverse::TaskWeighted;
+    p.feedforward = true;
     p.posture_gain = 2.0;
     return p;
   }
@@ -133,6 +142,7 @@ struct SolverParams {
     non_negative("substep_singular", substep_singular);
     non_negative("substep_singular_step", substep_singular_step);
     non_negative("substep_singular_floor", substep_singular_floor);
+    non_negative("substep_stall_error", substep_stall_error);
     positive("reduced_singular_threshold", reduced_singular_threshold);
     non_negative("reduced_max_damping", reduced_max_damping);
     non_negative("arm_damping", arm_damping);

@@ -209,13 +209,33 @@ class DualArmIk {
     }
   }
 
+  // Arm k's rows of a matrix with a row per joint (compile-time sized when NA is).
+  template <typename Mat>
+  static auto arm_rows(Mat&& m, int k, int na1, int na2) {
+    if constexpr (NA == Eigen::Dynamic) {
+      return m.middleRows(k == 0 ? 0 : na1, k == 0 ? na1 : na2);
+    } else {
+      return m.template middleRows<NA>(k == 0 ? 0 : na1);
+    }
+  }
+
   // x <- (J1k J1k^T + lambda^2 I)^-1 x, with the factor secondary() computed this evaluation.
   template <typename Rhs>
   void arm_solve(int k, Eigen::MatrixBase<Rhs>& x) const {
-    if (arm_pd_[k]) {
-      arm_llt_[k].solveInPlace(x);
+    if constexpr (Rhs::ColsAtCompileTime == 1) {
+      if (arm_pd_[k]) {
+        arm_llt_[k].solveInPlace(x);
+      } else {
+        x.derived() = arm_ldlt_[k].solve(x.derived());
+      }
     } else {
-      x.derived() = arm_ldlt_[k].solve(x.derived());
+      // Column by column: Eigen's blocked triangular solver for a matrix right-hand side costs
+      // several times the vector one at these sizes.
+      for (Eigen::Index c = 0; c < x.cols(); ++c) {
+        Vector6 col = x.col(c);
+        arm_solve(k, col);
+        x.col(c) = col;
+      }
     }
   }
 
@@ -252,6 +272,9 @@ class DualArmIk {
   struct NoStackedWork {};
   std::conditional_t<kMethod == Method::EacIk, NoStackedWork, StackedWork> stacked_;
   bool singular_ = false;
+  Scalar gain_ = 0;       // k of the law for the current evaluation [1/s]
+  bool stalled_ = false;  // in a stall (substep_stall_error) since an earlier period
+  Scalar eps_prev_ = 0;   // max eps at the start of the previous period (0: none) [w]
 };
 
 /// EAC-IK on a torso of NB joints and two arms of NA.
@@ -353,6 +376,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reset(const ArmVector& q_l
   theta_c_ = q;
   theta_dot_c_.setZero();
   history_size_ = 0;
+  eps_prev_ = 0;
+  stalled_ = false;
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
@@ -435,7 +460,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
   for (int k = 0; k < 2; ++k) {
     const auto J1 = arm_jacobian(k);
     Matrix6 A;
-    A.noalias() = J1 * J1.transpose();
+    A.noalias() = J1.lazyProduct(J1.transpose());  // coefficient-based: Eigen's GEMM costs more
     A.diagonal().array() += lambda2;
     arm_llt_[k].compute(A);
     arm_pd_[k] = arm_llt_[k].info() == Eigen::Success;
@@ -483,7 +508,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, JointVector& rate,
                                                           Diagnostics& d) noexcept {
-  const Scalar k = Scalar(params_.gain);
+  const Scalar k = gain_;
   const auto J11 = arm_jacobian(0);
   const auto J12 = arm_jacobian(1);
   if constexpr (kMethod == Method::EacIk) {
@@ -502,16 +527,15 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
       // B = P N^T, P = blkdiag(J1k+ M^-1 J1k+^T), J1k+ = J1k^T (J1k J1k^T + l^2 I)^-1 (factored
       // in secondary()): the hands move along M^-1 N_E^T C^T x, in the span of [E1; 0], [0; E2]
       // and [E12; -E12].
-      const std::array<int, 2> offset{0, na1_}, size{na1_, na2_};
       for (int kk = 0; kk < 2; ++kk) {
         const auto J1 = arm_jacobian(kk);
         Eigen::Matrix<Scalar, 6, 3> T;
-        T.noalias() = J1 * N_.middleCols(offset[kk], size[kk]).transpose();
+        T.noalias() = J1 * arm_rows(N_.transpose(), kk, na1_, na2_);
         arm_solve(kk, T);
         T.template topRows<3>() /= mp;
         T.template bottomRows<3>() /= ma;
         arm_solve(kk, T);
-        B_.middleRows(offset[kk], size[kk]).noalias() = J1.transpose() * T;
+        arm_rows(B_, kk, na1_, na2_).noalias() = J1.transpose() * T;
       }
       solve = weighted_reduced_control_law<Scalar>(N_, B_, d.cost, W, u, k, sigma_0, mu_max, rate);
     } else {
@@ -615,6 +639,11 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
                                                             Scalar h, const Input& in,
                                                             JointVector& rate,
                                                             Diagnostics& d) noexcept {
+  // With matched_decay, one Euler step of h decays an error by e^(-k h), as V' = -kV does.
+  using std::exp;
+  gain_ = params_.matched_decay && params_.integrator == Integrator::Euler
+              ? (Scalar(1) - exp(-Scalar(params_.gain) * h)) / h
+              : Scalar(params_.gain);
   qb_ = in.torso_position + tau * in.torso_velocity;
   q1_ = theta.head(na1_);
   q2_ = theta.tail(na2_);
@@ -703,11 +732,31 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
                                              Scalar(params_.substep_singular_step) * eps_max;
     }
   }
-  if (params_.max_substeps > m && (eps_max > Scalar(params_.substep_error) || near_rank_loss)) {
+  // A stall: near convergence a single Euler step can balance the law's decrease with its own
+  // second-order error (docs/solver.md), so small errors that the last period did not reduce by
+  // half the law's decay are sub-stepped, and kept so until they leave the band: one step back
+  // would undo what the sub-steps gained.
+  using std::exp;
+  const bool in_band = kMethod == Method::EacIk && params_.max_substeps > m &&
+                       eps_max > Scalar(params_.substep_singular_floor) &&
+                       eps_max < Scalar(params_.substep_stall_error);
+  stalled_ = in_band &&
+             (stalled_ ||
+              (eps_prev_ > Scalar(0) &&
+               eps_max > (Scalar(1) - Scalar(0.5) * (Scalar(1) - exp(-Scalar(params_.gain) * dt))) *
+                             eps_prev_));
+  const bool stalled = stalled_;
+  eps_prev_ = eps_max;
+  if (params_.max_substeps > m &&
+      (eps_max > Scalar(params_.substep_error) || near_rank_loss || stalled)) {
     // Large transient or rank loss: more sub-steps (capped), with the rate re-limited for them.
     m = params_.max_substeps;
     h = dt / Scalar(m);
-    apply_limits(theta_, h, rate_, d.flags);
+    if (params_.matched_decay && params_.integrator == Integrator::Euler) {
+      rates(theta_, Scalar(0), h, in, rate_, d);  // the gain depends on h
+    } else {
+      apply_limits(theta_, h, rate_, d.flags);
+    }
   }
   d.substeps = m;
   Diagnostics scratch;
