@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # valgrind memcheck over the test suite: every ctest test whose process is a project program (the
 # GoogleTest cases and the reproduction programs), on the Release build in build/. Not part of CI
-# (45 min on the 2-core build machine while it ran other builds; see docs/reliability.md).
+# (14-21 min with JOBS=1 on the 2-core build machine; see docs/reliability.md).
 #   BUILD_DIR=build  JOBS=$(nproc)  scripts/memcheck.sh [extra ctest flags, e.g. -R Urdf]
 # Any memcheck error or definite, indirect or possible leak makes valgrind exit 99, which fails
 # the test. Excluded: consumer_project and repro_check_* run `cmake -P` scripts (valgrind would
