@@ -272,7 +272,10 @@ class DualArmIk {
   struct NoStackedWork {};
   std::conditional_t<kMethod == Method::EacIk, NoStackedWork, StackedWork> stacked_;
   bool singular_ = false;
-  Scalar gain_ = 0;       // k of the law for the current evaluation [1/s]
+  // The law's gain in a step of dt / substeps and of dt / max_substeps (matched_decay), the one
+  // of the current period, and the fraction of max eps a stalled period keeps (from params_).
+  Scalar gain_fixed_ = 0, gain_adaptive_ = 0, gain_ = 0;  // [1/s]
+  Scalar stall_ratio_ = 1;                                // [-]
   bool stalled_ = false;  // in a stall (substep_stall_error) since an earlier period
   Scalar eps_prev_ = 0;   // max eps at the start of the previous period (0: none) [w]
 };
@@ -305,6 +308,20 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
   na2_ = kin_.na(1);
   n_ = na1_ + na2_;
   if (NA != Eigen::Dynamic && na1_ != na2_) throw ModelError("solver: arms differ in length");
+  {
+    // With matched_decay, one Euler step of h decays an error by e^(-k h), as V' = -kV does.
+    using std::exp;
+    const Scalar k = Scalar(params_.gain), dt = Scalar(params_.dt);
+    const auto law_gain = [&](int m) {
+      const Scalar h = dt / Scalar(m);
+      return params_.matched_decay && params_.integrator == Integrator::Euler
+                 ? (Scalar(1) - exp(-k * h)) / h
+                 : k;
+    };
+    gain_fixed_ = law_gain(params_.substeps);
+    gain_adaptive_ = law_gain(params_.max_substeps);
+    stall_ratio_ = Scalar(1) - Scalar(0.5) * (Scalar(1) - exp(-k * dt));
+  }
   const auto stack = [&](const ArmVector& l, const ArmVector& r) {
     JointVector v(n_);
     v << l, r;
@@ -639,11 +656,6 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
                                                             Scalar h, const Input& in,
                                                             JointVector& rate,
                                                             Diagnostics& d) noexcept {
-  // With matched_decay, one Euler step of h decays an error by e^(-k h), as V' = -kV does.
-  using std::exp;
-  gain_ = params_.matched_decay && params_.integrator == Integrator::Euler
-              ? (Scalar(1) - exp(-Scalar(params_.gain) * h)) / h
-              : Scalar(params_.gain);
   qb_ = in.torso_position + tau * in.torso_velocity;
   q1_ = theta.head(na1_);
   q2_ = theta.tail(na2_);
@@ -713,6 +725,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   // First evaluation at the start of the period: the diagnostics of the step.
   int m = params_.substeps;
   Scalar h = dt / Scalar(m);
+  gain_ = gain_fixed_;
   rates(theta_, Scalar(0), h, in, rate_, d);
   // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
   // minimum-norm correction grows, and one step of it moves a hand across its error further
@@ -736,24 +749,19 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   // second-order error (docs/solver.md), so small errors that the last period did not reduce by
   // half the law's decay are sub-stepped, and kept so until they leave the band: one step back
   // would undo what the sub-steps gained.
-  using std::exp;
   const bool in_band = kMethod == Method::EacIk && params_.max_substeps > m &&
                        eps_max > Scalar(params_.substep_singular_floor) &&
                        eps_max < Scalar(params_.substep_stall_error);
-  stalled_ = in_band &&
-             (stalled_ ||
-              (eps_prev_ > Scalar(0) &&
-               eps_max > (Scalar(1) - Scalar(0.5) * (Scalar(1) - exp(-Scalar(params_.gain) * dt))) *
-                             eps_prev_));
-  const bool stalled = stalled_;
+  stalled_ = in_band && (stalled_ || (eps_prev_ > Scalar(0) && eps_max > stall_ratio_ * eps_prev_));
   eps_prev_ = eps_max;
   if (params_.max_substeps > m &&
-      (eps_max > Scalar(params_.substep_error) || near_rank_loss || stalled)) {
+      (eps_max > Scalar(params_.substep_error) || near_rank_loss || stalled_)) {
     // Large transient or rank loss: more sub-steps (capped), with the rate re-limited for them.
     m = params_.max_substeps;
     h = dt / Scalar(m);
-    if (params_.matched_decay && params_.integrator == Integrator::Euler) {
-      rates(theta_, Scalar(0), h, in, rate_, d);  // the gain depends on h
+    if (gain_adaptive_ != gain_fixed_) {
+      gain_ = gain_adaptive_;  // matched_decay: the gain depends on h
+      rates(theta_, Scalar(0), h, in, rate_, d);
     } else {
       apply_limits(theta_, h, rate_, d.flags);
     }
