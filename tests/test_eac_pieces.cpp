@@ -3,6 +3,7 @@
 // parameter validation.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "test_util.hpp"
@@ -185,6 +186,91 @@ TEST(ControlLaw, SurvivesRankLossAndZeroError) {
                                          1e-2, rate);
   EXPECT_MAT_NEAR(rate, u, 0.0);
   EXPECT_NEAR(s.damping, 1e-4, 1e-18);
+}
+
+// The eigenvalue certificate agrees with the eigen-decomposition on either side of the threshold,
+// and the law without `exact` takes the same step (it only skips the decomposition).
+TEST(ControlLaw, EigenvalueCertificateAndInexactDiagnostics) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n;
+  int above = 0, below = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Matrix<double, 3, 16> N;
+    for (int i = 0; i < N.size(); ++i) N.data()[i] = n(rng);
+    // Shrink one direction so that the smallest eigenvalue spans 1e-8 ... 10 around 1e-4.
+    const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    N -= (1.0 - std::pow(10.0, -4.5 * (trial % 10) / 9.0 + 0.5)) * d * (d.transpose() * N);
+    const Matrix3d G = eacik::gram3(N);
+    EXPECT_MAT_NEAR(G, (N * N.transpose()).eval(), 1e-12);
+    const double lmin = Eigen::SelfAdjointEigenSolver<Matrix3d>(G).eigenvalues()[0];
+    const double t = 1e-4;
+    if (std::abs(lmin - t) > 1e-9) {
+      EXPECT_EQ(eacik::smallest_eigenvalue_exceeds<double>(G, t), lmin > t) << lmin;
+      (lmin > t ? above : below)++;
+    }
+    const Vector3d V(0.01, 0.02, 0.003), W(n(rng), n(rng), n(rng));
+    Eigen::Matrix<double, 16, 1> u, exact_rate, fast_rate;
+    for (int i = 0; i < 16; ++i) u[i] = n(rng);
+    const auto e =
+        eacik::reduced_control_law<double>(N, V, W, u, 150.0, 1e-2, 1e-2, exact_rate, true);
+    const auto f =
+        eacik::reduced_control_law<double>(N, V, W, u, 150.0, 1e-2, 1e-2, fast_rate, false);
+    EXPECT_NEAR(e.min_singular, lmin, 1e-12 * std::max(1.0, lmin));
+    if (lmin > t * (1 + 1e-9)) {
+      EXPECT_EQ(f.damping, 0.0);
+      EXPECT_EQ(f.min_singular, t);
+      EXPECT_EQ(e.damping, 0.0);
+    } else if (lmin < t * (1 - 1e-9)) {
+      EXPECT_EQ(f.min_singular, e.min_singular);
+      EXPECT_EQ(f.damping, e.damping);
+      EXPECT_GT(f.damping, 0.0);
+    }
+    EXPECT_MAT_NEAR(fast_rate, exact_rate, 0.0);
+  }
+  EXPECT_GT(above, 50);
+  EXPECT_GT(below, 50);
+  // Semi-definite and zero matrices are not certified.
+  EXPECT_FALSE(eacik::smallest_eigenvalue_exceeds<double>(Matrix3d::Zero(), 1e-4));
+  Matrix3d S = Matrix3d::Identity();
+  S(2, 2) = 0;
+  EXPECT_FALSE(eacik::smallest_eigenvalue_exceeds<double>(S, 0.0));
+  EXPECT_TRUE(eacik::smallest_eigenvalue_exceeds<double>(Matrix3d::Identity(), 0.999));
+}
+
+// The fixed-size Cholesky of the per-arm 6 x 6 systems agrees with Eigen's LLT, for one and for
+// several right-hand sides, and refuses matrices that are not positive definite.
+TEST(Cholesky6, MatchesEigenLltAndRefusesIndefinite) {
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::Matrix<double, 6, 8> J;
+    for (int i = 0; i < J.size(); ++i) J.data()[i] = n(rng);
+    Matrix6d A = J * J.transpose();
+    A.diagonal().array() += std::pow(10.0, -(trial % 7));  // condition up to ~1e7
+    Matrix6d L = Matrix6d::Zero();
+    Vector6d inv_diag;
+    ASSERT_TRUE((eacik::cholesky_factor<6, double>(A, L, inv_diag)));
+    const Eigen::LLT<Matrix6d> llt(A);
+    EXPECT_MAT_NEAR(Matrix6d(L.triangularView<Eigen::Lower>()), Matrix6d(llt.matrixL()),
+                    1e-12 * A.norm());
+    Eigen::Matrix<double, 6, 3> X, B;
+    for (int i = 0; i < X.size(); ++i) B.data()[i] = n(rng);
+    X = B;
+    eacik::cholesky_solve_in_place<6, double>(L, inv_diag, X);
+    EXPECT_LE((A * X - B).norm(), 1e-12 * A.norm() * X.norm());
+    Vector6d x = B.col(1);
+    eacik::cholesky_solve_in_place<6, double>(L, inv_diag, x);
+    EXPECT_MAT_NEAR(x, X.col(1), 0.0);
+  }
+  Matrix6d L, S = Matrix6d::Identity();
+  Vector6d inv_diag;
+  S(3, 3) = 0;
+  EXPECT_FALSE((eacik::cholesky_factor<6, double>(S, L, inv_diag)));
+  S(3, 3) = -1;
+  EXPECT_FALSE((eacik::cholesky_factor<6, double>(S, L, inv_diag)));
+  S(3, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE((eacik::cholesky_factor<6, double>(S, L, inv_diag)));
 }
 
 // The closed-form 3x3 Cholesky agrees with Eigen's LDLT on random SPD matrices, and hands

@@ -2,6 +2,7 @@
 // own run-time link poses, fixed-size against run-time size.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "test_util.hpp"
@@ -218,6 +219,25 @@ TEST(RandomTrees, JacobiansMatchFiniteDifferences) {
     }
   }
   EXPECT_GE(configurations, 100);
+}
+
+TEST(RandomTrees, LongChainsMatchFiniteDifferences) {
+  // Arms of more than 16 joints: the kinematics pass takes their sines and cosines in chunks.
+  int long_ones = 0;
+  for (unsigned seed = 100; seed < 120; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const eacik_test::RandomTree tree = eacik_test::random_tree(seed, 8, 40);
+    const Model model = eacik::load_urdf_string(tree.xml);
+    const auto topo = eacik::make_dual_arm_topology(model, "base_link", "tip_left", "tip_right");
+    const eacik::DynamicKinematics kin(model, topo);
+    if (std::max(kin.na(0), kin.na(1)) > 16) ++long_ones;
+    std::mt19937 rng(seed);
+    const Eigen::VectorXd qb = eacik_test::random_within(kin.torso_lower(), kin.torso_upper(), rng);
+    const Eigen::VectorXd q1 = eacik_test::random_within(kin.arm_lower(0), kin.arm_upper(0), rng);
+    const Eigen::VectorXd q2 = eacik_test::random_within(kin.arm_lower(1), kin.arm_upper(1), rng);
+    check_configuration(model, kin, qb, q1, q2, 1e-6);
+  }
+  EXPECT_GE(long_ones, 3);
 }
 
 }  // namespace

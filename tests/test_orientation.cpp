@@ -1,6 +1,9 @@
 // Orientation conventions: SO(3) log/exp, roll-pitch-yaw, and the Euler ZYX analytic Jacobian.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "test_util.hpp"
@@ -29,6 +32,92 @@ TEST(Orientation, LogInvertsExpIncludingNearIdentityAndPi) {
   const Vector3d w = eacik::so3_log<double>(eacik::so3_exp<double>(Vector3d(M_PI * axis)));
   EXPECT_NEAR(w.norm(), M_PI, 1e-9);
   EXPECT_NEAR(std::abs(w.normalized().dot(axis)), 1.0, 1e-9);
+}
+
+// Units in the last place of the double nearest to `ref` (ulp(1) below 1, where absolute error is
+// what a pose sees).
+double ulp_error(double got, long double ref) {
+  const double r = std::max(std::abs(double(ref)), 1.0 / 64);
+  const double ulp = std::nextafter(r, 2 * r) - r;
+  return double(std::abs((long double)got - ref) / ulp);
+}
+
+TEST(Trig, SinCosWithinTwoUlpOfLongDoubleReference) {
+  std::mt19937 rng(3);
+  for (const double range : {1.0, 4.0, 100.0, eacik::detail::kSinCosRange}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    double worst = 0;
+    for (int i = 0; i < 100000; ++i) {
+      const double x = u(rng);
+      double s = 0, c = 0;
+      eacik::detail::sincos(x, s, c);
+      worst = std::max(
+          {worst, ulp_error(s, std::sin((long double)x)), ulp_error(c, std::cos((long double)x))});
+    }
+    // 1.56 ulp measured up to |x| = 100, 2.41 ulp at 1e5 (the reduction's rounding grows with k).
+    EXPECT_LE(worst, range <= 100 ? 2.0 : 3.0) << "range " << range;
+  }
+  // Quadrant boundaries and exact values.
+  for (int k = -8; k <= 8; ++k) {
+    const double x = k * M_PI / 4;
+    double s = 0, c = 0;
+    eacik::detail::sincos(x, s, c);
+    EXPECT_LE(ulp_error(s, std::sin((long double)x)), 2.0) << x;
+    EXPECT_LE(ulp_error(c, std::cos((long double)x)), 2.0) << x;
+  }
+  double s = 1, c = 0;
+  eacik::detail::sincos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+}
+
+TEST(Trig, OutOfRangeAndNonFiniteGoToLibm) {
+  const double big = 1e7 + 0.3;
+  double x[3] = {0.5, big, -2.0}, s[3], c[3];
+  eacik::detail::sincos_batch(x, s, c, 3);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(s[i], std::sin(x[i]));
+    EXPECT_EQ(c[i], std::cos(x[i]));
+  }
+  double sn = 0, cs = 0;
+  eacik::detail::sincos(std::numeric_limits<double>::quiet_NaN(), sn, cs);
+  EXPECT_TRUE(std::isnan(sn) && std::isnan(cs));
+  eacik::detail::sincos(std::numeric_limits<double>::infinity(), sn, cs);
+  EXPECT_TRUE(std::isnan(sn) && std::isnan(cs));
+  float fs = 0, fc = 0;
+  eacik::detail::sincos(1.0f, fs, fc);
+  EXPECT_EQ(fs, float(std::sin(1.0)));
+  EXPECT_EQ(fc, float(std::cos(1.0)));
+}
+
+TEST(Orientation, LogSmallAngleSeriesMatchesAtan2Form) {
+  // Below t = tan(angle) = 1e-2 the log uses atan's series instead of atan2.
+  std::mt19937 rng(5);
+  for (double angle : {1e-9, 1e-6, 1e-4, 1e-3, 5e-3, 9.99e-3, 1.001e-2, 2e-2}) {
+    for (int i = 0; i < 20; ++i) {
+      const Vector3d w = angle * random_unit(rng);
+      const Matrix3d R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix();
+      const Vector3d v(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+      const double s = 0.5 * v.norm(), c = 0.5 * (R.trace() - 1);
+      const Vector3d expected = (std::atan2(s, c) / (2 * s)) * v;
+      const Vector3d got = eacik::so3_log<double>(R);
+      EXPECT_LE((got - expected).norm(), 4e-16 * angle) << "angle " << angle;
+      EXPECT_LE((got - w).norm(), 1e-15 * std::max(angle, 1e-3)) << "angle " << angle;
+    }
+  }
+  EXPECT_EQ(eacik::so3_log<double>(Matrix3d::Identity()), Vector3d::Zero());
+}
+
+TEST(Orientation, ExpMatchesAngleAxis) {
+  // Both sides round (and recover the axis from w): a few ulp of 1 apart, up to 1.3e-15 seen.
+  std::mt19937 rng(6);
+  for (double angle : {1e-10, 1e-6, 0.1, 1.0, 3.0, M_PI, 10.0}) {
+    for (int i = 0; i < 20; ++i) {
+      const Vector3d a = random_unit(rng);
+      EXPECT_MAT_NEAR(eacik::so3_exp<double>(Vector3d(angle * a)),
+                      Eigen::AngleAxisd(angle, a).toRotationMatrix(), 4e-15);
+    }
+  }
 }
 
 TEST(Orientation, RpyRoundTripAndConvention) {

@@ -111,6 +111,38 @@ Scalar smallest_eigenvalue(const Eigen::Matrix<Scalar, 3, 3>& S) {
   return max(es.eigenvalues()[0], Scalar(0));
 }
 
+/// True when the smallest eigenvalue of the symmetric 3x3 A exceeds t: A - t I has positive pivots
+/// in an LDL^T (no square root, no eigen-decomposition).
+template <typename Scalar>
+bool smallest_eigenvalue_exceeds(const Eigen::Matrix<Scalar, 3, 3>& A, Scalar t) {
+  const Scalar d0 = A(0, 0) - t;
+  if (!(d0 > Scalar(0))) return false;
+  const Scalar b21 = A(2, 1) - A(2, 0) * A(1, 0) / d0;
+  const Scalar d1 = A(1, 1) - t - A(1, 0) * A(1, 0) / d0;
+  if (!(d1 > Scalar(0))) return false;
+  const Scalar d2 = A(2, 2) - t - A(2, 0) * A(2, 0) / d0 - b21 * b21 / d1;
+  return d2 > Scalar(0);
+}
+
+/// N N^T of a 3 x n matrix, column by column (six sums; Eigen's product costs twice as much here).
+template <typename NMat>
+Eigen::Matrix<typename NMat::Scalar, 3, 3> gram3(const Eigen::MatrixBase<NMat>& N) {
+  using Scalar = typename NMat::Scalar;
+  Scalar s00 = 0, s01 = 0, s02 = 0, s11 = 0, s12 = 0, s22 = 0;
+  for (Eigen::Index c = 0; c < N.cols(); ++c) {
+    const Scalar a = N(0, c), b = N(1, c), d = N(2, c);
+    s00 += a * a;
+    s01 += a * b;
+    s02 += a * d;
+    s11 += b * b;
+    s12 += b * d;
+    s22 += d * d;
+  }
+  Eigen::Matrix<Scalar, 3, 3> G;
+  G << s00, s01, s02, s01, s11, s12, s02, s12, s22;
+  return G;
+}
+
 /// Singular-value-adaptive damping: mu^2 = mu_max^2 (1 - (sigma/sigma_0)^2) below sigma_0, else 0,
 /// with sigma the smallest singular value of the matrix being inverted.
 template <typename Scalar>
@@ -152,27 +184,89 @@ Eigen::Matrix<Scalar, 3, 1> solve_symmetric3(const Eigen::Matrix<Scalar, 3, 3>& 
   return A.ldlt().solve(r);
 }
 
+/// Cholesky factor A = L L^T of a small symmetric N x N matrix (lower triangle of A read), with
+/// the reciprocals of L's diagonal; false when a pivot is not positive (A not positive definite,
+/// or not finite). Fixed-size loops: Eigen's LLT and its triangular solves cost several times
+/// this at N = 6.
+template <int N, typename Scalar>
+bool cholesky_factor(const Eigen::Matrix<Scalar, N, N>& A, Eigen::Matrix<Scalar, N, N>& L,
+                     Eigen::Matrix<Scalar, N, 1>& inv_diag) {
+  using std::sqrt;
+  for (int j = 0; j < N; ++j) {
+    Scalar d = A(j, j);
+    for (int m = 0; m < j; ++m) d -= L(j, m) * L(j, m);
+    if (!(d > Scalar(0))) return false;
+    const Scalar l = sqrt(d);
+    L(j, j) = l;
+    inv_diag[j] = Scalar(1) / l;
+    for (int i = j + 1; i < N; ++i) {
+      Scalar v = A(i, j);
+      for (int m = 0; m < j; ++m) v -= L(i, m) * L(j, m);
+      L(i, j) = v * inv_diag[j];
+    }
+  }
+  return true;
+}
+
+/// x <- (L L^T)^-1 x for a factor from cholesky_factor(). The columns go through each row
+/// together: substitution is a chain of dependent operations, and independent columns fill it.
+template <int N, typename Scalar, typename Rhs>
+void cholesky_solve_in_place(const Eigen::Matrix<Scalar, N, N>& L,
+                             const Eigen::Matrix<Scalar, N, 1>& inv_diag,
+                             Eigen::MatrixBase<Rhs>& x) {
+  for (int i = 0; i < N; ++i) {  // L y = x
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      Scalar v = x(i, c);
+      for (int m = 0; m < i; ++m) v -= L(i, m) * x(m, c);
+      x(i, c) = v * inv_diag[i];
+    }
+  }
+  for (int i = N - 1; i >= 0; --i) {  // L^T z = y
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      Scalar v = x(i, c);
+      for (int m = i + 1; m < N; ++m) v -= L(m, i) * x(m, c);
+      x(i, c) = v * inv_diag[i];
+    }
+  }
+}
+
 /// Result of reduced_control_law().
 template <typename Scalar>
 struct ReducedSolve {
-  Scalar min_singular = 0;  ///< smallest eigenvalue of N N^T (= sigma_min(N)^2) [-]
+  Scalar min_singular = 0;  ///< smallest eigenvalue of N N^T (= sigma_min(N)^2) [-]; without
+                            ///< `exact`, sigma_0^2 when it is larger than that
   Scalar damping = 0;       ///< mu^2 added to N N^T [-]
 };
 
+/// Smallest eigenvalue and adaptive damping of the symmetric positive semi-definite A (N N^T or
+/// N P N^T). Without `exact`, a matrix whose smallest eigenvalue is certified above sigma_0^2 gets
+/// no damping and min_singular = sigma_0^2, without the eigen-decomposition.
+template <typename Scalar>
+ReducedSolve<Scalar> reduced_damping(const Eigen::Matrix<Scalar, 3, 3>& A, Scalar sigma_0,
+                                     Scalar mu_max, bool exact) {
+  using std::sqrt;
+  ReducedSolve<Scalar> out;
+  if (!exact && smallest_eigenvalue_exceeds<Scalar>(A, sigma_0 * sigma_0)) {
+    out.min_singular = sigma_0 * sigma_0;
+    return out;
+  }
+  out.min_singular = smallest_eigenvalue<Scalar>(A);
+  out.damping = adaptive_damping<Scalar>(sqrt(out.min_singular), sigma_0, mu_max);
+  return out;
+}
+
 /// Control law (eq. 24) computed as thd = u + N+ (k V + W - N u), N+ = N^T (N N^T + mu^2 I)^-1,
 /// mu from adaptive_damping(sigma_min(N), sigma_0, mu_max): one 3x3 solve, no 2na x 2na matrix.
+/// `exact`: see reduced_damping().
 template <typename Scalar, typename NMat, typename UVec, typename RateVec>
 ReducedSolve<Scalar> reduced_control_law(const Eigen::MatrixBase<NMat>& N,
                                          const Eigen::Matrix<Scalar, 3, 1>& V,
                                          const Eigen::Matrix<Scalar, 3, 1>& W,
                                          const Eigen::MatrixBase<UVec>& u, Scalar k, Scalar sigma_0,
-                                         Scalar mu_max, Eigen::MatrixBase<RateVec>& rate) {
-  using std::sqrt;
-  ReducedSolve<Scalar> out;
-  Eigen::Matrix<Scalar, 3, 3> NNt;
-  NNt.noalias() = N.lazyProduct(N.transpose());
-  out.min_singular = smallest_eigenvalue<Scalar>(NNt);
-  out.damping = adaptive_damping<Scalar>(sqrt(out.min_singular), sigma_0, mu_max);
+                                         Scalar mu_max, Eigen::MatrixBase<RateVec>& rate,
+                                         bool exact = true) {
+  Eigen::Matrix<Scalar, 3, 3> NNt = gram3(N);
+  const ReducedSolve<Scalar> out = reduced_damping<Scalar>(NNt, sigma_0, mu_max, exact);
   Eigen::Matrix<Scalar, 3, 1> r = k * V + W;
   r.noalias() -= N * u;
   NNt.diagonal().array() += out.damping;
@@ -185,22 +279,18 @@ ReducedSolve<Scalar> reduced_control_law(const Eigen::MatrixBase<NMat>& N,
 /// Control law (eq. 24) with a weighted right inverse of N: thd = u + B (N B + mu^2 I)^-1 (k V + W
 /// - N u), B = P N^T for a symmetric positive semi-definite joint metric P (P = I is
 /// reduced_control_law()). Undamped, N thd = k V + W, so V' = -k V holds as with N+ (eq. 22, 24);
-/// mu from adaptive_damping() on the smallest singular value of N B.
+/// mu from adaptive_damping() on the smallest singular value of N B; `exact`: see
+/// reduced_damping().
 template <typename Scalar, typename NMat, typename BMat, typename UVec, typename RateVec>
-ReducedSolve<Scalar> weighted_reduced_control_law(const Eigen::MatrixBase<NMat>& N,
-                                                  const Eigen::MatrixBase<BMat>& B,
-                                                  const Eigen::Matrix<Scalar, 3, 1>& V,
-                                                  const Eigen::Matrix<Scalar, 3, 1>& W,
-                                                  const Eigen::MatrixBase<UVec>& u, Scalar k,
-                                                  Scalar sigma_0, Scalar mu_max,
-                                                  Eigen::MatrixBase<RateVec>& rate) {
-  using std::sqrt;
-  ReducedSolve<Scalar> out;
+ReducedSolve<Scalar> weighted_reduced_control_law(
+    const Eigen::MatrixBase<NMat>& N, const Eigen::MatrixBase<BMat>& B,
+    const Eigen::Matrix<Scalar, 3, 1>& V, const Eigen::Matrix<Scalar, 3, 1>& W,
+    const Eigen::MatrixBase<UVec>& u, Scalar k, Scalar sigma_0, Scalar mu_max,
+    Eigen::MatrixBase<RateVec>& rate, bool exact = true) {
   Eigen::Matrix<Scalar, 3, 3> A;
   A.noalias() = N.lazyProduct(B);
   A = (Scalar(0.5) * (A + A.transpose())).eval();  // N P N^T, symmetric up to rounding
-  out.min_singular = smallest_eigenvalue<Scalar>(A);
-  out.damping = adaptive_damping<Scalar>(sqrt(out.min_singular), sigma_0, mu_max);
+  const ReducedSolve<Scalar> out = reduced_damping<Scalar>(A, sigma_0, mu_max, exact);
   Eigen::Matrix<Scalar, 3, 1> r = k * V + W;
   r.noalias() -= N * u;
   A.diagonal().array() += out.damping;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -11,6 +12,7 @@
 #include "eacik/errors.hpp"
 #include "eacik/model.hpp"
 #include "eacik/topology.hpp"
+#include "eacik/trig.hpp"
 
 namespace eacik {
 
@@ -94,9 +96,10 @@ class DualArmKinematics {
   template <bool kWithJacobian>
   bool run(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
            Tip& right) const;
-  // Moves `pose` through segment s at position q; returns the joint axis in the base frame and
-  // writes the joint origin (before motion) to `origin`.
-  static Vector3 advance(const Segment& s, Scalar q, Pose& pose, Vector3& origin);
+  // Moves `pose` through segment s at position q (cq, sq its cosine and sine); returns the joint
+  // axis in the base frame and writes the joint origin (before motion) to `origin`.
+  static Vector3 advance(const Segment& s, Scalar q, Scalar cq, Scalar sq, Pose& pose,
+                         Vector3& origin);
   static Segment make_segment(const FrameTransform<double>& placement, const Joint& joint);
 
   DualArmTopology topology_;
@@ -230,12 +233,10 @@ typename DualArmKinematics<NB, NA, Scalar>::Tip DualArmKinematics<NB, NA, Scalar
 
 template <int NB, int NA, typename Scalar>
 typename DualArmKinematics<NB, NA, Scalar>::Vector3 DualArmKinematics<NB, NA, Scalar>::advance(
-    const Segment& s, Scalar q, Pose& pose, Vector3& origin) {
+    const Segment& s, Scalar q, Scalar cq, Scalar sq, Pose& pose, Vector3& origin) {
   if (s.displaced) pose.p.noalias() += pose.R * s.translation;
   if (s.rotated) pose.R = pose.R * s.rotation;
   origin = pose.p;
-  using std::cos;
-  using std::sin;
   switch (s.motion) {
     case Motion::Slide: {
       const Vector3 axis = pose.R * s.axis;
@@ -244,17 +245,24 @@ typename DualArmKinematics<NB, NA, Scalar>::Vector3 DualArmKinematics<NB, NA, Sc
     }
     case Motion::RotAxis: {
       const Vector3 axis = pose.R * s.axis;
-      pose.R = pose.R * Eigen::AngleAxis<Scalar>(q, s.axis).toRotationMatrix();
+      // Rodrigues: Rot(a, q) = c I + s [a]x + (1 - c) a a^T.
+      const Vector3& a = s.axis;
+      const Vector3 sa = sq * a, ca = (Scalar(1) - cq) * a;
+      Matrix3 rot;
+      rot << ca.x() * a.x() + cq, ca.x() * a.y() - sa.z(), ca.x() * a.z() + sa.y(),
+          ca.y() * a.x() + sa.z(), ca.y() * a.y() + cq, ca.y() * a.z() - sa.x(),
+          ca.z() * a.x() - sa.y(), ca.z() * a.y() + sa.x(), ca.z() * a.z() + cq;
+      pose.R = pose.R * rot;
       return axis;
     }
     default: {
       // R * Rot_i(sign*q): column i stays, the other two rotate in their plane.
       const int i = s.motion == Motion::RotX ? 0 : (s.motion == Motion::RotY ? 1 : 2);
       const int a = (i + 1) % 3, b = (i + 2) % 3;
-      const Scalar c = cos(q), sn = s.sign * sin(q);
+      const Scalar sn = s.sign * sq;
       const Vector3 ca = pose.R.col(a), cb = pose.R.col(b);
-      pose.R.col(a) = c * ca + sn * cb;
-      pose.R.col(b) = c * cb - sn * ca;
+      pose.R.col(a) = cq * ca + sn * cb;
+      pose.R.col(b) = cq * cb - sn * ca;
       return s.sign * pose.R.col(i);
     }
   }
@@ -275,30 +283,42 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
   Vector3 origin;
   std::array<Tip*, 2> out{&left, &right};
   const std::array<const ArmVector*, 2> q{&q_left, &q_right};
-  for (int k = 0; k < 2; ++k) {
-    auto& J = out[k]->jacobian;
-    Pose pose = torso_end;
-    if (k == 0) {
-      for (int i = 0; i < nb_; ++i) {
-        const Vector3 axis = advance(torso_[i], qb[i], pose, origin);
-        if (kWithJacobian) {
-          J.template block<3, 1>(3, i) = axis;
-          J.template block<3, 1>(0, i) = origin;
-        }
-      }
-      torso_end = pose;
-    } else if (kWithJacobian) {
-      J.leftCols(nb_) = left.jacobian.leftCols(nb_);  // raw torso axes/origins from arm 0
+  // Sines and cosines of each chain's joint positions, in chunks on the stack: buffer 0 holds the
+  // torso's, then the left arm's; buffer 1 the right arm's.
+  constexpr int kTrig = 16;
+  Scalar sn[2][kTrig], cs[2][kTrig];
+  // Index in sn[b]/cs[b] of joint i of the chain of n joints at qc, its chunk computed when due.
+  const auto trig = [&](int b, const Scalar* qc, int n, int i) {
+    if (i % kTrig == 0) detail::sincos_batch(qc + i, sn[b], cs[b], std::min(kTrig, n - i));
+    return i % kTrig;
+  };
+  for (int i = 0; i < nb_; ++i) {
+    const int t = trig(0, qb.data(), nb_, i);
+    const Vector3 axis = advance(torso_[i], qb[i], cs[0][t], sn[0][t], torso_end, origin);
+    if (kWithJacobian) {
+      left.jacobian.template block<3, 1>(3, i) = axis;
+      left.jacobian.template block<3, 1>(0, i) = origin;
     }
-    for (int i = 0; i < na_[k]; ++i) {
-      const Vector3 axis = advance(arm_[k][i], (*q[k])[i], pose, origin);
+  }
+  if (kWithJacobian) {
+    right.jacobian.leftCols(nb_) = left.jacobian.leftCols(nb_);  // raw torso axes and origins
+  }
+  // The two arms walked side by side: independent chains, which the processor can overlap.
+  std::array<Pose, 2> pose{{torso_end, torso_end}};
+  for (int i = 0; i < std::max(na_[0], na_[1]); ++i) {
+    for (int k = 0; k < 2; ++k) {
+      if (i >= na_[k]) continue;
+      const int t = trig(k, q[k]->data(), na_[k], i);
+      const Vector3 axis = advance(arm_[k][i], (*q[k])[i], cs[k][t], sn[k][t], pose[k], origin);
       if (kWithJacobian) {
-        J.template block<3, 1>(3, nb_ + i) = axis;
-        J.template block<3, 1>(0, nb_ + i) = origin;
+        out[k]->jacobian.template block<3, 1>(3, nb_ + i) = axis;
+        out[k]->jacobian.template block<3, 1>(0, nb_ + i) = origin;
       }
     }
-    out[k]->position.noalias() = pose.p + pose.R * tip_[k].p;
-    out[k]->rotation.noalias() = pose.R * tip_[k].R;
+  }
+  for (int k = 0; k < 2; ++k) {
+    out[k]->position.noalias() = pose[k].p + pose[k].R * tip_[k].p;
+    out[k]->rotation.noalias() = pose[k].R * tip_[k].R;
   }
   if (kWithJacobian) {
     // Second pass: turn raw (axis, origin) columns into geometric columns. Torso columns of arm 1

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "eacik/trig.hpp"
+
 namespace eacik {
 
 /// Wrap an angle to (-pi, pi] [rad].
@@ -25,12 +27,17 @@ Eigen::Matrix<Scalar, 3, 3> skew(const Eigen::Matrix<Scalar, 3, 1>& w) {
   return s;
 }
 
-/// SO(3) exponential: rotation by |w| [rad] about w/|w|.
+/// SO(3) exponential: rotation by |w| [rad] about w/|w| (Rodrigues' formula).
 template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 3> so3_exp(const Eigen::Matrix<Scalar, 3, 1>& w) {
   const Scalar angle = w.norm();
   if (angle < Scalar(1e-12)) return Eigen::Matrix<Scalar, 3, 3>::Identity() + skew(w);
-  return Eigen::AngleAxis<Scalar>(angle, w / angle).toRotationMatrix();
+  Scalar s, c;
+  detail::sincos(angle, s, c);
+  const Eigen::Matrix<Scalar, 3, 1> a = w / angle;
+  Eigen::Matrix<Scalar, 3, 3> R = ((Scalar(1) - c) * a) * a.transpose() + s * skew(a);
+  R.diagonal().array() += c;
+  return R;
 }
 
 /// SO(3) logarithm: the rotation vector w [rad] with exp(w) = R, |w| in [0, pi]. Accurate near
@@ -43,11 +50,16 @@ Eigen::Matrix<Scalar, 3, 1> so3_log(const Eigen::Matrix<Scalar, 3, 3>& R) {
   const Vector3 v(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin(a) axis
   const Scalar s = Scalar(0.5) * v.norm();
   const Scalar c = Scalar(0.5) * (R.trace() - Scalar(1));
-  const Scalar angle = atan2(s, c);
-  if (s < Scalar(1e-7) && c > Scalar(0)) {
-    // Near identity: a/sin(a) = 1 + a^2/6 + ...
-    return Scalar(0.5) * (Scalar(1) + angle * angle / Scalar(6)) * v;
+  if (c > Scalar(0) && s < Scalar(1e-2) * c) {
+    // Small angles, the tracking case: a / (2 s) with a = atan(t), t = s / c, from atan's series
+    // (t < 1e-2: truncated below 1e-20), exact at the identity and without a libm call.
+    const Scalar t2 = (s / c) * (s / c);
+    const Scalar series =
+        Scalar(1) +
+        t2 * (Scalar(-1) / 3 + t2 * (Scalar(1) / 5 + t2 * (Scalar(-1) / 7 + t2 * (Scalar(1) / 9))));
+    return (Scalar(0.5) / c * series) * v;
   }
+  const Scalar angle = atan2(s, c);
   if (c > Scalar(-0.9)) return (angle / (Scalar(2) * s)) * v;
   // Near pi: R + R^T = 2 cos(a) I + 2 (1 - cos(a)) n n^T; take the largest diagonal for n and
   // the sign from the antisymmetric part.

@@ -182,11 +182,12 @@ class DualArmIk {
   static constexpr int kHistory = 5;
 
   // Evaluates the joint rates at IK state `theta`, time offset tau [s] into the period, for an
-  // integration step h [s]; limits applied. Fills `d` (errors, eps, ...) when given.
+  // integration step h [s]; limits applied. Fills `d` (errors, eps, ...); only with `diagnose` is
+  // d.min_singular exact where no damping applies (it costs an eigen-decomposition).
   void rates(const JointVector& theta, Scalar tau, Scalar h, const Input& in, JointVector& rate,
-             Diagnostics& d) noexcept;
+             Diagnostics& d, bool diagnose) noexcept;
   void secondary(const JointVector& theta, const Input& in, JointVector& u) noexcept;
-  void law(const JointVector& u, JointVector& rate, Diagnostics& d) noexcept;
+  void law(const JointVector& u, JointVector& rate, Diagnostics& d, bool diagnose) noexcept;
   void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
   bool input_valid(const Input& in) const;
   void hold(Output& out) const;
@@ -219,24 +220,13 @@ class DualArmIk {
     }
   }
 
-  // x <- (J1k J1k^T + lambda^2 I)^-1 x, with the factor secondary() computed this evaluation.
+  // x <- (J1k J1k^T + lambda^2 I)^-1 x, with the inverse secondary() computed this evaluation:
+  // up to 16 solves an evaluation share it, and a product has no chain of dependent operations,
+  // as a substitution has.
   template <typename Rhs>
   void arm_solve(int k, Eigen::MatrixBase<Rhs>& x) const {
-    if constexpr (Rhs::ColsAtCompileTime == 1) {
-      if (arm_pd_[k]) {
-        arm_llt_[k].solveInPlace(x);
-      } else {
-        x.derived() = arm_ldlt_[k].solve(x.derived());
-      }
-    } else {
-      // Column by column: Eigen's blocked triangular solver for a matrix right-hand side costs
-      // several times the vector one at these sizes.
-      for (Eigen::Index c = 0; c < x.cols(); ++c) {
-        Vector6 col = x.col(c);
-        arm_solve(k, col);
-        x.col(c) = col;
-      }
-    }
+    const typename Rhs::PlainObject y = arm_inverse_[k].lazyProduct(x.derived());
+    x.derived() = y;
   }
 
   Kinematics kin_;
@@ -252,11 +242,14 @@ class DualArmIk {
 
   // Workspace (sized at construction).
   std::array<Tip, 2> tip_;
-  std::array<TaskJacobian, 2> J_;                 // task Jacobians in the orientation convention
-  std::array<Vector6, 2> E_, a_;                  // errors and a_k = Ykr' - J2k thb'
-  std::array<Eigen::LLT<Matrix6>, 2> arm_llt_;    // J1k J1k^T + lambda^2 I: SPD for lambda > 0
-  std::array<Eigen::LDLT<Matrix6>, 2> arm_ldlt_;  // fallback when lambda = 0 and J1k loses rank
-  std::array<bool, 2> arm_pd_{{true, true}};      // arm_llt_ holds the factor
+  std::array<TaskJacobian, 2> J_;  // task Jacobians in the orientation convention
+  std::array<Vector6, 2> E_, a_;   // errors and a_k = Ykr' - J2k thb'
+  // (J1k J1k^T + lambda^2 I)^-1, from a Cholesky factor (SPD for lambda > 0), or from an LDLT
+  // when lambda = 0 and J1k loses rank.
+  std::array<Matrix6, 2> arm_inverse_;
+  Matrix6 arm_L_;
+  Vector6 arm_inv_diag_;
+  Eigen::LDLT<Matrix6> arm_ldlt_;
   std::array<Vector6, 2> arm_rhs_;
   TorsoVector qb_, qb_rate_;
   ArmVector q1_, q2_;
@@ -347,9 +340,11 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
     E_[k].setZero();
     a_[k].setZero();
     arm_rhs_[k].setZero();
-    arm_llt_[k].compute(Matrix6::Identity());
-    arm_ldlt_[k].compute(Matrix6::Identity());
+    arm_inverse_[k].setIdentity();
   }
+  arm_L_.setIdentity();
+  arm_inv_diag_.setOnes();
+  arm_ldlt_.compute(Matrix6::Identity());
   qb_.setZero(nb_);
   qb_rate_.setZero(nb_);
   q1_.setZero(na1_);
@@ -479,9 +474,13 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
     Matrix6 A;
     A.noalias() = J1.lazyProduct(J1.transpose());  // coefficient-based: Eigen's GEMM costs more
     A.diagonal().array() += lambda2;
-    arm_llt_[k].compute(A);
-    arm_pd_[k] = arm_llt_[k].info() == Eigen::Success;
-    if (!arm_pd_[k]) arm_ldlt_[k].compute(A);
+    if (cholesky_factor<6, Scalar>(A, arm_L_, arm_inv_diag_)) {
+      arm_inverse_[k].setIdentity();
+      cholesky_solve_in_place<6, Scalar>(arm_L_, arm_inv_diag_, arm_inverse_[k]);
+    } else {
+      arm_ldlt_.compute(A);
+      arm_inverse_[k] = arm_ldlt_.solve(Matrix6::Identity());
+    }
   }
   if (objective) {
     // Secondary objectives, then projected through each arm's task null space (I - J1k+ J1k):
@@ -524,7 +523,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, JointVector& rate,
-                                                          Diagnostics& d) noexcept {
+                                                          Diagnostics& d, bool diagnose) noexcept {
   const Scalar k = gain_;
   const auto J11 = arm_jacobian(0);
   const auto J12 = arm_jacobian(1);
@@ -554,9 +553,11 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
         arm_solve(kk, T);
         arm_rows(B_, kk, na1_, na2_).noalias() = J1.transpose() * T;
       }
-      solve = weighted_reduced_control_law<Scalar>(N_, B_, d.cost, W, u, k, sigma_0, mu_max, rate);
+      solve = weighted_reduced_control_law<Scalar>(N_, B_, d.cost, W, u, k, sigma_0, mu_max, rate,
+                                                   diagnose);
     } else {
-      solve = reduced_control_law<Scalar>(N_, d.cost, W, u, k, sigma_0, mu_max, rate);  // eq. (24)
+      solve = reduced_control_law<Scalar>(N_, d.cost, W, u, k, sigma_0, mu_max, rate,
+                                          diagnose);  // eq. (24)
     }
     d.min_singular = solve.min_singular;
     d.damping = solve.damping;
@@ -628,15 +629,23 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVector& theta,
                                                                    Scalar h, JointVector& rate,
                                                                    StepFlags& f) const {
-  // Per joint: no rate that would cross a position limit within this step.
+  // Per joint: no rate that would cross a position limit within this step. A test without
+  // divisions first (no limit is near in most periods), then the rates that would cross.
+  bool crossing = false;
   for (int i = 0; i < n_; ++i) {
-    const Scalar hi = (upper_[i] - theta[i]) / h, lo = (lower_[i] - theta[i]) / h;
-    if (rate[i] > hi) {
-      rate[i] = std::max(hi, Scalar(0));
-      f.position_limited = true;
-    } else if (rate[i] < lo) {
-      rate[i] = std::min(lo, Scalar(0));
-      f.position_limited = true;
+    const Scalar step = h * rate[i];
+    crossing = crossing | (step > upper_[i] - theta[i]) | (step < lower_[i] - theta[i]);
+  }
+  if (crossing) {
+    for (int i = 0; i < n_; ++i) {
+      const Scalar hi = (upper_[i] - theta[i]) / h, lo = (lower_[i] - theta[i]) / h;
+      if (rate[i] > hi) {
+        rate[i] = std::max(hi, Scalar(0));
+        f.position_limited = true;
+      } else if (rate[i] < lo) {
+        rate[i] = std::min(lo, Scalar(0));
+        f.position_limited = true;
+      }
     }
   }
   // Uniform scaling to the speed limits keeps the direction of the joint motion.
@@ -654,8 +663,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVe
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& theta, Scalar tau,
                                                             Scalar h, const Input& in,
-                                                            JointVector& rate,
-                                                            Diagnostics& d) noexcept {
+                                                            JointVector& rate, Diagnostics& d,
+                                                            bool diagnose) noexcept {
   qb_ = in.torso_position + tau * in.torso_velocity;
   q1_ = theta.head(na1_);
   q2_ = theta.tail(na2_);
@@ -694,7 +703,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
   d.cost = cost_vector<Scalar>(d.lambda, d.eps);                     // eq. (9)
   d.flags.orientation_singular = d.flags.orientation_singular || singular_;
   secondary(theta, in, u_);
-  law(u_, rate, d);
+  law(u_, rate, d, diagnose);
   if (!rate.allFinite()) {
     rate.setZero();
     d.flags.numerical_failure = true;
@@ -726,7 +735,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   int m = params_.substeps;
   Scalar h = dt / Scalar(m);
   gain_ = gain_fixed_;
-  rates(theta_, Scalar(0), h, in, rate_, d);
+  rates(theta_, Scalar(0), h, in, rate_, d, true);
   // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
   // minimum-norm correction grows, and one step of it moves a hand across its error further
   // than the error itself (a second-order term no norm sees). Sub-steps then, and in large
@@ -761,7 +770,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     h = dt / Scalar(m);
     if (gain_adaptive_ != gain_fixed_) {
       gain_ = gain_adaptive_;  // matched_decay: the gain depends on h
-      rates(theta_, Scalar(0), h, in, rate_, d);
+      rates(theta_, Scalar(0), h, in, rate_, d, true);
     } else {
       apply_limits(theta_, h, rate_, d.flags);
     }
@@ -770,7 +779,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   Diagnostics scratch;
   for (int s = 0; s < m; ++s) {
     const Scalar tau = Scalar(s) * h;
-    if (s > 0) rates(theta_, tau, h, in, rate_, scratch);
+    if (s > 0) rates(theta_, tau, h, in, rate_, scratch, false);
     if (params_.integrator == Integrator::Euler) {
       theta_ += h * rate_;
     } else {
@@ -798,7 +807,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
       f_star_ = theta_;  // predicted theta, reusing the buffer
       for (int j = 0; j < p; ++j) f_star_.noalias() += (h * kAb[p - 1][j]) * history_[j];
       f_star_ = f_star_.cwiseMax(lower_).cwiseMin(upper_);
-      rates(f_star_, tau + h, h, in, rate2_, scratch);
+      rates(f_star_, tau + h, h, in, rate2_, scratch, false);
       const int q = std::min(p + 1, kHistory);
       theta_pred_ = theta_;
       theta_pred_.noalias() += (h * kAm[q - 1][0]) * rate2_;
