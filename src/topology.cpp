@@ -41,6 +41,12 @@ void check_chain_joint(const Model& model, int index, const std::string& chain) 
                      ": only revolute, continuous and prismatic joints are supported in a chain "
                      "(lock it or leave it out of the chain)");
   }
+  if ((j.type == JointType::Revolute || j.type == JointType::Prismatic) && !(j.lower < j.upper)) {
+    throw ModelError("joint " + quoted(j.name) + " on the " + chain + " has an empty range [" +
+                     number(j.lower) + ", " + number(j.upper) +
+                     "] (a <limit> without lower and upper reads as [0, 0]): give it a range, "
+                     "or lock it");
+  }
   if (j.mimic) {
     throw ModelError("joint " + quoted(j.name) + " on the " + chain + " mimics joint " +
                      quoted(j.mimic->joint) +

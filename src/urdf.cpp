@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -127,7 +128,8 @@ Joint make_joint(const urdf::Joint& uj, int parent, const FrameTransform<double>
       throw ModelError("joint " + quoted(uj.name) + " has an unknown type");
   }
   const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
-  // URDF asks for unit axes; a non-unit one is read as its direction.
+  // URDF asks for unit axes; a non-unit one is read as its direction, as KDL and MoveIt read it
+  // (docs/solver.md, "Types").
   j.axis = j.type == JointType::Floating ? Eigen::Vector3d::UnitX() : axis.stableNormalized();
   const double inf = std::numeric_limits<double>::infinity();
   j.lower = -inf;
@@ -239,6 +241,10 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
     if (j.mimic) {
       bool found = false;
       for (const Joint& s : joints) found = found || s.name == j.mimic->joint;
+      if (!found && std::find(fixed.begin(), fixed.end(), j.mimic->joint) != fixed.end()) {
+        throw ModelError("joint " + quoted(j.name) + " mimics the fixed joint " +
+                         quoted(j.mimic->joint) + " (a mimic needs a movable joint)");
+      }
       if (!found) {
         throw ModelError("joint " + quoted(j.name) + " mimics the unknown joint " +
                          quoted(j.mimic->joint));

@@ -1,6 +1,7 @@
 // Seeded random stress test: random valid models (random_tree), random parameters, random and
 // sometimes hostile references; invariants checked at every control period: finite outputs,
-// velocity and position limits, a status consistent with the flags, no heap allocation.
+// velocity and position limits, a status consistent with the flags and with the outputs, no heap
+// allocation.
 // Size and seed from the command line of test_no_alloc:
 //   test_no_alloc --gtest_filter='Stress*' --stress-periods=10000000 --stress-seed=7
 #include <cstdlib>
@@ -99,7 +100,18 @@ void stress_one(unsigned seed, long periods, Totals& totals) {
     }
     if (broken.empty() && st == eacik::StepStatus::Ok &&
         (f.velocity_limited || f.position_limited)) {
-      broken = "status ok with a limit active";
+      broken = "status ok with a limit flag set";
+    }
+    // From the outputs, not the flags: a limit holds a value exactly (clamped), and a period
+    // that ends a joint on a position limit, or its command on a limit or at full speed, was
+    // shaped by that limit in one of its evaluations, so it cannot be Ok.
+    for (int j = 0; j < ik.num_joints() && broken.empty() && st == eacik::StepStatus::Ok; ++j) {
+      const double lo = ik.lower_limit()[j], hi = ik.upper_limit()[j];
+      if (out.ik_position[j] == lo || out.ik_position[j] == hi || out.command_position[j] == lo ||
+          out.command_position[j] == hi ||
+          std::abs(out.command_velocity[j]) == ik.speed_limit()[j]) {
+        broken = "status ok with joint " + std::to_string(j) + " held at a limit";
+      }
     }
     if (!broken.empty()) {
       Eigen::internal::set_is_malloc_allowed(true);

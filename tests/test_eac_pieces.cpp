@@ -296,6 +296,29 @@ TEST(SolveSymmetric3, MatchesLdltAndFallsBackOnSemiDefinite) {
   EXPECT_TRUE(eacik::solve_symmetric3<double>(Matrix3d::Zero(), r).allFinite());
 }
 
+TEST(AllFinite, AgreesWithEigenOnEveryKindOfValue) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double big = std::numeric_limits<double>::max();
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const double values[] = {0.0, -0.0, 1.0, -big, big, tiny, inf, -inf, nan};
+  for (double v : values) {
+    for (int i = 0; i < 16; ++i) {
+      Eigen::Matrix<double, 16, 1> x = Eigen::Matrix<double, 16, 1>::Constant(big);
+      x[i] = v;
+      EXPECT_EQ(eacik::detail::all_finite(x), x.allFinite()) << "value " << v << " at " << i;
+    }
+  }
+  Eigen::VectorXd empty;
+  EXPECT_TRUE(eacik::detail::all_finite(empty));
+  Eigen::VectorXf f = Eigen::VectorXf::Constant(7, std::numeric_limits<float>::max());
+  EXPECT_TRUE(eacik::detail::all_finite(f));
+  f[3] = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(eacik::detail::all_finite(f));
+  const Matrix3d R = Matrix3d::Identity();
+  EXPECT_TRUE(eacik::detail::all_finite(R));
+}
+
 TEST(AdaptiveDamping, ZeroAboveThresholdAndMaximalAtRankLoss) {
   EXPECT_EQ(eacik::adaptive_damping(0.02, 0.01, 0.01), 0.0);
   EXPECT_NEAR(eacik::adaptive_damping(0.0, 0.01, 0.01), 1e-4, 1e-18);
@@ -440,6 +463,8 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
   expect_invalid(with([](auto& p) { p.substeps = 0; }), "substeps = 0");
   expect_invalid(with([](auto& p) { p.max_substeps = 8; }), "max_substeps = 8");
   expect_invalid(with([](auto& p) { p.max_joint_speed = 0; }), "max_joint_speed = 0");
+  expect_invalid(with([](auto& p) { p.input_limit = -1; }), "input_limit = -1");
+  expect_invalid(with([](auto& p) { p.input_limit = std::nan(""); }), "input_limit = nan");
   // Positive and finite, but beyond what the shaper's discretization over dt can represent.
   expect_invalid(with([](auto& p) { p.shaper_frequency = 1e200; }), "shaper_frequency = 1e+200");
   expect_invalid(with([](auto& p) { p.shaper_frequency = 1e8; }), "shaper_frequency = 100000000");

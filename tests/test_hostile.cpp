@@ -3,8 +3,11 @@
 // finite commands inside the limits.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 #include "solver_fixture.hpp"
 
@@ -68,10 +71,13 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
       }
     }
   }
+  const S::JointVector ik_state = rig.ik.position();
   int rejected = 0;
+  // Non-finite values, and finite ones beyond input_limit (1e6) whose squares would overflow the
+  // error norms or that no robot could mean.
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-        -std::numeric_limits<double>::infinity()}) {
+        -std::numeric_limits<double>::infinity(), 1.5e6, -1e200}) {
     for (const auto& set : fields) {
       S::Input in = rig.in;
       set(in, bad);
@@ -87,10 +93,55 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
     ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
     ++rejected;
   }
-  EXPECT_EQ(rejected, 3 * (6 + 2 * 3 * 3 + 2 * 9) + 3);
-  // The state was never touched: the next valid period carries on from where it was.
-  EXPECT_MAT_NEAR(rig.ik.position(), rig.out.ik_position, 0.0);
+  EXPECT_EQ(rejected, 5 * (6 + 2 * 3 * 3 + 2 * 9) + 5);
+  // Nothing was integrated: the next valid period carries on from where the IK was.
+  EXPECT_MAT_NEAR(rig.ik.position(), ik_state, 0.0);
+  EXPECT_MAT_NEAR(rig.out.ik_position, ik_state, 0.0);
   rig.run_checked(10);
+}
+
+// A held period is a real stop: the command velocity sent was zero, and the shaper starts the
+// next valid period from that, not from the velocity it had before.
+TEST(Hostile, RejectedPeriodStopsTheShaper) {
+  Rig rig(SolverParams::recommended());
+  for (int i = 0; i < 200; ++i) {
+    const double t = 1e-3 * i;
+    for (int k = 0; k < 2; ++k) {
+      rig.in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+    }
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(t, qb, qbd);
+    rig.in.torso_position = qb;
+    rig.in.torso_velocity = qbd;
+    rig.ik.step(rig.in, rig.out);
+  }
+  const double moving = rig.out.command_velocity.cwiseAbs().maxCoeff();
+  ASSERT_GT(moving, 1e-2);  // the path moves the joints at more than 1e-2 rad/s here
+  S::Input bad = rig.in;
+  bad.reference[0].position[0] = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_EQ(rig.ik.step(bad, rig.out), StepStatus::RejectedInput);
+  ASSERT_NE(rig.ik.step(rig.in, rig.out), StepStatus::RejectedInput);
+  // From rest, one period of the shaper (omega = 30, xi = 2) reaches about 2 xi omega dt = 12 %
+  // of the IK's rate; carrying on from the old velocity would be about 100 %.
+  EXPECT_LT(rig.out.command_velocity.cwiseAbs().maxCoeff(), 0.5 * moving);
+  std::cout << "[ figures  ] command speed before the held period " << moving << " rad/s, after "
+            << rig.out.command_velocity.cwiseAbs().maxCoeff() << " rad/s\n";
+}
+
+// A valid but extreme gamma (1e308) and a finite reference 10 km away overflow gamma * eps: the
+// step rejects the period instead of writing NaN diagnostics.
+TEST(Hostile, OverflowingErrorNormsAreRejected) {
+  SolverParams p = SolverParams::paper();
+  p.gamma = 1e308;
+  Rig rig(p);
+  const S::JointVector held = rig.ik.position();  // at rest there since reset()
+  rig.in.reference[0].position += Eigen::Vector3d(1e4, 0.0, 0.0);
+  ASSERT_EQ(rig.ik.step(rig.in, rig.out), StepStatus::RejectedInput);
+  EXPECT_TRUE(rig.out.diagnostics.flags.bad_input);
+  EXPECT_TRUE(rig.out.diagnostics.eps.allFinite() && rig.out.diagnostics.lambda.allFinite() &&
+              rig.out.diagnostics.cost.allFinite());
+  EXPECT_EQ(rig.out.command_position, held);
+  EXPECT_EQ(rig.out.command_velocity, S::JointVector::Zero());
 }
 
 TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
@@ -112,6 +163,67 @@ TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
     EXPECT_EQ(rig.out.status, StepStatus::Degraded);  // ... and the status says so
     EXPECT_NE(rig.out.status, StepStatus::RejectedInput);
   }
+}
+
+// The flags cover every evaluation of a period: with ten sub-steps, a joint that reaches a
+// position limit in a later sub-step ends the period on it, and the period must say so. The left
+// arm's ranges are narrowed to +-0.05 rad around the start, so the Section 4 path drives its
+// joints onto their limits again and again.
+TEST(Hostile, LimitMetInALaterSubStepIsFlagged) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  SolverParams p = SolverParams::paper();  // no posture objective to keep the joints off limits
+  p.integrator = eacik::Integrator::Euler;
+  p.substeps = 10;
+  p.max_substeps = 10;
+  const Rig start(p);
+  std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const auto names = robot.topo.arm_names(robot.model, eacik::kLeft);
+  for (int i = 0; i < 8; ++i) {
+    const std::size_t at = urdf.find("<limit lower=", urdf.find("name=\"" + names[i] + "\""));
+    const std::size_t end = urdf.find("effort=", at);
+    ASSERT_TRUE(at != std::string::npos && end != std::string::npos) << names[i];
+    const double q = start.ik.position()[i];
+    std::ostringstream limit;
+    limit.precision(17);
+    limit << "<limit lower=\"" << q - 0.05 << "\" upper=\"" << q + 0.05 << "\" ";
+    urdf.replace(at, end - at, limit.str());
+  }
+  const eacik::Model model = eacik::load_urdf_string(urdf);
+  S ik(model, robot.topo, p);
+  ik.reset(start.ik.position().head<8>(), start.ik.position().tail<8>());
+  S::Input in = start.in;
+  S::Output out = ik.make_output();
+  int arrivals = 0;
+  S::JointVector before = ik.position();
+  for (int i = 0; i < 5000; ++i) {
+    const double t = 1e-3 * i;
+    for (int k = 0; k < 2; ++k) {
+      in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+    }
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(t, qb, qbd);
+    in.torso_position = qb;
+    in.torso_velocity = qbd;
+    ik.step(in, out);
+    const S::JointVector& q = out.ik_position;
+    for (int j = 0; j < 8; ++j) {
+      const double lo = ik.lower_limit()[j], hi = ik.upper_limit()[j];
+      // On the limit up to rounding (theta + h (limit - theta) / h need not be exact).
+      const auto on = [](double a, double limit) { return std::abs(a - limit) <= 1e-12; };
+      if ((on(q[j], lo) && !on(before[j], lo)) || (on(q[j], hi) && !on(before[j], hi))) {
+        ++arrivals;
+        EXPECT_TRUE(out.diagnostics.flags.position_limited) << "period " << i << ", joint " << j;
+        EXPECT_NE(out.status, StepStatus::Ok) << "period " << i << ", joint " << j;
+      }
+    }
+    before = q;
+  }
+  std::cout << "[ figures  ] narrowed left arm, 10 sub-steps: " << arrivals
+            << " arrivals at a position limit in 5 s\n";
+  EXPECT_GT(arrivals, 0);  // the case happens here
 }
 
 TEST(Hostile, ReferenceJumpingByAMetreInOnePeriod) {

@@ -3,9 +3,13 @@
 // Every test runs for the fixed-size and run-time-size solvers and both orientation conventions.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 #include "solver_fixture.hpp"
 
@@ -442,6 +446,53 @@ TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
   EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
   EXPECT_GT(far.error[1], 1.0);
   EXPECT_TRUE(q2.allFinite());
+}
+
+// The posture objective on a continuous joint pulls toward the nearest turn of its target: a
+// start four turns away tracks exactly as the start itself does, instead of being pulled back
+// through four turns in the null space.
+TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
+  std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const std::string revolute = "<joint name=\"left_shoulder_yaw\" type=\"revolute\">";
+  ASSERT_NE(urdf.find(revolute), std::string::npos);
+  urdf.replace(urdf.find(revolute), revolute.size(),
+               "<joint name=\"left_shoulder_yaw\" type=\"continuous\">");
+  const eacik::Model model = eacik::load_urdf_string(urdf);
+  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  const eacik::PaperEacIk ik0(model, topo, SolverParams::recommended());
+  ASSERT_FALSE(std::isfinite(ik0.upper_limit()[1]));  // the joint is continuous now
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  eacik::PaperEacIk::Input in = ik0.make_input();
+  in.torso_position = qb;
+  for (int k = 0; k < 2; ++k) {
+    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
+    in.reference[k].linear_velocity.setZero();
+    in.reference[k].angular_velocity.setZero();
+  }
+  const eacik::PaperEacIk::JointVector posture = eacik::paper::comfort_posture();
+  eacik::PaperEacIk::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
+  ASSERT_TRUE(ik0.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
+  const double turns = 4 * M_PI;
+  std::array<eacik::PaperEacIk::JointVector, 2> final;
+  for (int run = 0; run < 2; ++run) {
+    eacik::PaperEacIk ik(model, topo, SolverParams::recommended());
+    eacik::PaperEacIk::ArmVector start = q1;
+    start[1] += run * turns;
+    ik.reset(start, q2);
+    auto out = ik.make_output();
+    for (int i = 0; i < 1000; ++i) ik.step(in, out);
+    EXPECT_LT(out.diagnostics.eps.maxCoeff(), 1e-6) << "run " << run;
+    final[run] = ik.position();
+  }
+  final[1][1] -= turns;
+  std::cout << "[ figures  ] continuous joint: moved " << final[0][1] - q1[1]
+            << " rad toward its posture target, runs four turns apart differ by "
+            << (final[1] - final[0]).cwiseAbs().maxCoeff() << " rad\n";
+  EXPECT_MAT_NEAR(final[1], final[0], 1e-9);
 }
 
 }  // namespace

@@ -66,6 +66,22 @@ TEST(Topology, AutomaticTorsoIsTheSharedChain) {
   EXPECT_EQ(t.arm_names(m, eacik::kRight), (std::vector<std::string>{"r_j1", "r_j2", "r_j3"}));
 }
 
+// A <limit> without lower and upper reads as [0, 0]: such a chain joint could never move, so the
+// topology refuses it by name (and accepts it locked).
+TEST(Topology, ChainJointWithAnEmptyRangeIsRejectedUnlessLocked) {
+  std::string urdf = mini_robot();
+  const std::string full = "<limit lower=\"-2\" upper=\"2\" effort=\"1\" velocity=\"2\"/>";
+  const std::size_t at = urdf.find(full, urdf.find("\"r_j2\""));
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, full.size(), "<limit effort=\"1\" velocity=\"2\"/>");
+  const Model m = eacik::load_urdf_string(urdf);
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", {},
+                        {"'r_j2'", "empty range", "[0, 0]"});
+  DualArmOptions locked;
+  locked.locked_joints["r_j2"] = 0.0;
+  EXPECT_EQ(make_dual_arm_topology(m, "base_link", "l_tool", "r_tool", locked).na(1), 2);
+}
+
 TEST(Topology, PaperModelHasThreeTorsoAndEightArmJoints) {
   const Model m = eacik::load_urdf_file(eacik_test::model_path(eacik_test::kPaperModel));
   const auto t = make_dual_arm_topology(m, "base_link", "left_tool", "right_tool");

@@ -170,6 +170,14 @@ TEST(Urdf, RejectsMissingLinksAndMimicsOfUnknownJoints) {
             "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
             "<mimic joint=\"ghost\"/></joint>"),
       {"'m'", "ghost"});
+  // A mimic of a fixed joint is named as such, not as an unknown joint.
+  expect_rejected(robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>"
+                        "<joint name=\"f\" type=\"fixed\"><parent link=\"a\"/><child "
+                        "link=\"b\"/></joint>"
+                        "<joint name=\"m\" type=\"revolute\"><parent link=\"b\"/><child "
+                        "link=\"c\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" "
+                        "effort=\"1\" velocity=\"1\"/><mimic joint=\"f\"/></joint>"),
+                  {"'m'", "fixed joint 'f'"});
 }
 
 TEST(Urdf, RejectsRevoluteWithoutLimits) {

@@ -77,10 +77,14 @@ struct SolverParams {
 
   double max_joint_speed = std::numeric_limits<double>::infinity();  ///< cap on every joint [rad/s]
   double degraded_error = 1e-3;  ///< damped 3x3 solve with max eps above this = degraded [w]
+  /// step() rejects an input coefficient (reference position or velocity, torso position or
+  /// rate, secondary rate) above this in magnitude [m], [rad], [m/s], [rad/s]: beyond any robot's
+  /// scale, and far from where the error norms overflow.
+  double input_limit = 1e6;
 
-  Activation activation = Activation::Linear;    ///< ZNN activation
-  double power_sigmoid_exponent = 3.0;           ///< p of the power-sigmoid (odd, >= 3) [-]
-  double power_sigmoid_slope = 4.0;              ///< xi of the power-sigmoid (> 0) [-]
+  Activation activation = Activation::Linear;  ///< ZNN activation
+  double power_sigmoid_exponent = 3.0;         ///< p of the power-sigmoid (>= 1; 3 in ZNN use) [-]
+  double power_sigmoid_slope = 4.0;            ///< xi of the power-sigmoid (> 0) [-]
   DampingMode dls_mode = DampingMode::Adaptive;  ///< DLS baseline damping
   double dls_damping = 1e-2;                     ///< DLS mu (constant) or mu_max (adaptive) [-]
   double dls_singular_threshold = 5e-2;          ///< DLS sigma_0 [m]
@@ -150,6 +154,7 @@ struct SolverParams {
     non_negative("limit_avoidance_gain", limit_avoidance_gain);
     if (!(max_joint_speed > 0.0)) fail("max_joint_speed", max_joint_speed, "must be positive");
     non_negative("degraded_error", degraded_error);
+    if (!(input_limit > 0.0)) fail("input_limit", input_limit, "must be positive");
     if (!(power_sigmoid_exponent >= 1.0) || !std::isfinite(power_sigmoid_exponent)) {
       fail("power_sigmoid_exponent", power_sigmoid_exponent, "must be finite and >= 1");
     }

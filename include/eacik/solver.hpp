@@ -12,6 +12,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "eacik/eac.hpp"
 #include "eacik/kinematics.hpp"
@@ -20,6 +21,16 @@
 #include "eacik/shaper.hpp"
 
 namespace eacik {
+
+namespace detail {
+/// True when every coefficient of x is finite: x * 0 is 0 for a finite x and NaN otherwise, so
+/// one vectorized sum decides (Eigen's allFinite() tests coefficient by coefficient, branching).
+template <typename Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& x) {
+  using Scalar = typename Derived::Scalar;
+  return (x.derived().array() * Scalar(0)).sum() == Scalar(0);
+}
+}  // namespace detail
 
 /// Which law turns errors into joint rates.
 enum class Method {
@@ -114,7 +125,7 @@ class DualArmIk {
         nullptr;  ///< optional caller's secondary rates, projected [rad/s]
   };
 
-  /// Diagnostics of the period, evaluated at the IK state at its start.
+  /// Diagnostics of the period, evaluated at the IK state at its start (flags: over the period).
   struct Diagnostics {
     Vector6 e1 = Vector6::Zero();      ///< left pose error E1 = Y1r - Y1 ([m], [rad])
     Vector6 e2 = Vector6::Zero();      ///< right pose error E2
@@ -126,7 +137,7 @@ class DualArmIk {
                               ///< J J^T (DLS) [-]
     Scalar damping = 0;       ///< mu^2 added in the solve [-]
     int substeps = 0;         ///< integration sub-steps used this period
-    StepFlags flags;          ///< detail of the status
+    StepFlags flags;          ///< what shaped the period, in any of its evaluations
   };
 
   /// The command for the next period and what produced it.
@@ -190,7 +201,7 @@ class DualArmIk {
   void law(const JointVector& u, JointVector& rate, Diagnostics& d, bool diagnose) noexcept;
   void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
   bool input_valid(const Input& in) const;
-  void hold(Output& out) const;
+  void hold(Output& out);
   Scalar activation(Scalar e) const;
   // Arm k's columns J1k of its task Jacobian, and arm k's part of a joint vector: compile-time
   // sized when NA is, so that the small products stay out of Eigen's general GEMM.
@@ -234,6 +245,7 @@ class DualArmIk {
   CommandShaper<Scalar> shaper_;
   int nb_, na1_, na2_, n_;
   JointVector lower_, upper_, vmax_, posture_, posture_weight_;
+  std::vector<int> continuous_;  // indices of the continuous joints in a joint vector
 
   // State.
   JointVector theta_, theta_c_, theta_dot_c_;
@@ -247,9 +259,6 @@ class DualArmIk {
   // (J1k J1k^T + lambda^2 I)^-1, from a Cholesky factor (SPD for lambda > 0), or from an LDLT
   // when lambda = 0 and J1k loses rank.
   std::array<Matrix6, 2> arm_inverse_;
-  Matrix6 arm_L_;
-  Vector6 arm_inv_diag_;
-  Eigen::LDLT<Matrix6> arm_ldlt_;
   std::array<Vector6, 2> arm_rhs_;
   TorsoVector qb_, qb_rate_;
   ArmVector q1_, q2_;
@@ -324,6 +333,13 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
   upper_ = stack(kin_.arm_upper(0), kin_.arm_upper(1));
   vmax_ = stack(kin_.arm_velocity_limit(0), kin_.arm_velocity_limit(1));
   vmax_ = vmax_.cwiseMin(Scalar(params_.max_joint_speed));
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < kin_.na(k); ++i) {
+      if (model.joints()[topology.arms[k][i]].type == JointType::Continuous) {
+        continuous_.push_back(k == 0 ? i : na1_ + i);
+      }
+    }
+  }
   posture_.resize(n_);
   posture_weight_.resize(n_);
   for (int i = 0; i < n_; ++i) {
@@ -342,9 +358,6 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
     arm_rhs_[k].setZero();
     arm_inverse_[k].setIdentity();
   }
-  arm_L_.setIdentity();
-  arm_inv_diag_.setOnes();
-  arm_ldlt_.compute(Matrix6::Identity());
   qb_.setZero(nb_);
   qb_rate_.setZero(nb_);
   q1_.setZero(na1_);
@@ -423,22 +436,33 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::make_input() const {
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& in) const {
   if (in.torso_position.size() != nb_ || in.torso_velocity.size() != nb_) return false;
-  if (!in.torso_position.allFinite() || !in.torso_velocity.allFinite()) return false;
+  const Scalar limit = Scalar(params_.input_limit);
+  const auto bounded = [limit](const auto& x) {
+    return detail::all_finite(x) && (x.array().abs() <= limit).all();  // all(): true if empty
+  };
+  if (!bounded(in.torso_position) || !bounded(in.torso_velocity)) return false;
   for (const Reference& r : in.reference) {
-    if (!r.position.allFinite() || !r.rotation.allFinite() || !r.linear_velocity.allFinite() ||
-        !r.angular_velocity.allFinite()) {
+    if (!bounded(r.position) || !detail::all_finite(r.rotation) || !bounded(r.linear_velocity) ||
+        !bounded(r.angular_velocity)) {
       return false;
     }
     const Matrix3 RtR = r.rotation.transpose() * r.rotation;
     if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > Scalar(1e-6)) return false;
     if (r.rotation.determinant() < Scalar(0)) return false;
   }
-  if (in.secondary && (in.secondary->size() != n_ || !in.secondary->allFinite())) return false;
+  if (in.secondary && (in.secondary->size() != n_ || !bounded(*in.secondary))) {
+    return false;
+  }
   return true;
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::hold(Output& out) const {
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::hold(Output& out) {
+  // A real stop: the shaper's state says what was sent (theta_c' = 0), and the multistep history
+  // restarts, as its slopes were taken one period earlier than it assumes.
+  theta_dot_c_.setZero();
+  history_size_ = 0;
+  eps_prev_ = 0;
   out.command_position = theta_c_;
   out.command_velocity.setZero(n_);
   out.ik_position = theta_;
@@ -474,12 +498,13 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
     Matrix6 A;
     A.noalias() = J1.lazyProduct(J1.transpose());  // coefficient-based: Eigen's GEMM costs more
     A.diagonal().array() += lambda2;
-    if (cholesky_factor<6, Scalar>(A, arm_L_, arm_inv_diag_)) {
+    Matrix6 L;
+    Vector6 inv_diag;
+    if (cholesky_factor<6, Scalar>(A, L, inv_diag)) {
       arm_inverse_[k].setIdentity();
-      cholesky_solve_in_place<6, Scalar>(arm_L_, arm_inv_diag_, arm_inverse_[k]);
+      cholesky_solve_in_place<6, Scalar>(L, inv_diag, arm_inverse_[k]);
     } else {
-      arm_ldlt_.compute(A);
-      arm_inverse_[k] = arm_ldlt_.solve(Matrix6::Identity());
+      arm_inverse_[k] = Eigen::LDLT<Matrix6>(A).solve(Matrix6::Identity());
     }
   }
   if (objective) {
@@ -487,7 +512,10 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
     // N's own null space holds hand motions (method.md §9), so unprojected they move the hands.
     z_.setZero();
     if (params_.posture_gain > 0) {
-      z_.noalias() += Scalar(params_.posture_gain) * posture_weight_.cwiseProduct(posture_ - theta);
+      z_ = posture_ - theta;
+      // A continuous joint goes to the nearest turn of its target, not back through every turn.
+      for (int i : continuous_) z_[i] = wrap_angle(z_[i]);
+      z_ = Scalar(params_.posture_gain) * posture_weight_.cwiseProduct(z_);
     }
     if (params_.limit_avoidance_gain > 0) {
       for (int i = 0; i < n_; ++i) {
@@ -704,7 +732,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
   d.flags.orientation_singular = d.flags.orientation_singular || singular_;
   secondary(theta, in, u_);
   law(u_, rate, d, diagnose);
-  if (!rate.allFinite()) {
+  if (!detail::all_finite(rate)) {
     rate.setZero();
     d.flags.numerical_failure = true;
   }
@@ -736,6 +764,15 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   Scalar h = dt / Scalar(m);
   gain_ = gain_fixed_;
   rates(theta_, Scalar(0), h, in, rate_, d, true);
+  if (!detail::all_finite(d.eps) || !detail::all_finite(d.lambda)) {
+    // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
+    // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
+    d = Diagnostics{};
+    d.flags.bad_input = true;
+    hold(out);
+    out.status = StepStatus::RejectedInput;
+    return out.status;
+  }
   // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
   // minimum-norm correction grows, and one step of it moves a hand across its error further
   // than the error itself (a second-order term no norm sees). Sub-steps then, and in large
@@ -820,6 +857,12 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     }
     theta_ = theta_.cwiseMax(lower_).cwiseMin(upper_);
   }
+  // What the later evaluations met counts for the period's status too.
+  d.flags.velocity_limited = d.flags.velocity_limited || scratch.flags.velocity_limited;
+  d.flags.position_limited = d.flags.position_limited || scratch.flags.position_limited;
+  d.flags.damped = d.flags.damped || scratch.flags.damped;
+  d.flags.orientation_singular = d.flags.orientation_singular || scratch.flags.orientation_singular;
+  d.flags.numerical_failure = d.flags.numerical_failure || scratch.flags.numerical_failure;
   // The shaper (eq. 36) follows the IK's theta, moving linearly over the period.
   out.ik_velocity = (theta_ - theta_start_) / dt;
   for (int i = 0; i < n_; ++i) {
@@ -835,10 +878,11 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
       d.flags.velocity_limited = true;
     }
   }
-  if (!theta_c_.allFinite() || !theta_dot_c_.allFinite() || !theta_.allFinite()) {
+  if (!detail::all_finite(theta_c_) || !detail::all_finite(theta_dot_c_) ||
+      !detail::all_finite(theta_)) {
     // Cannot happen with finite inputs; kept so that no NaN ever leaves the solver.
-    if (!theta_.allFinite()) theta_ = theta_start_;
-    if (!theta_c_.allFinite()) theta_c_ = theta_;
+    if (!detail::all_finite(theta_)) theta_ = theta_start_;
+    if (!detail::all_finite(theta_c_)) theta_c_ = theta_;
     theta_dot_c_.setZero();
     out.ik_velocity.setZero();
     d.flags.numerical_failure = true;
