@@ -201,7 +201,7 @@ class DualArmIk {
   void law(const JointVector& u, JointVector& rate, Diagnostics& d, bool diagnose) noexcept;
   void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
   bool input_valid(const Input& in) const;
-  void hold(Output& out);
+  StepStatus reject(Output& out);
   Scalar activation(Scalar e) const;
   // Arm k's columns J1k of its task Jacobian, and arm k's part of a joint vector: compile-time
   // sized when NA is, so that the small products stay out of Eigen's general GEMM.
@@ -457,9 +457,11 @@ bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& i
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::hold(Output& out) {
-  // A real stop: the shaper's state says what was sent (theta_c' = 0), and the multistep history
-  // restarts, as its slopes were taken one period earlier than it assumes.
+StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reject(Output& out) {
+  out.diagnostics = Diagnostics{};
+  out.diagnostics.flags.bad_input = true;
+  // A held, real stop: the shaper's state says what was sent (theta_c' = 0), and the multistep
+  // history restarts, as its slopes were taken one period earlier than it assumes.
   theta_dot_c_.setZero();
   history_size_ = 0;
   eps_prev_ = 0;
@@ -467,6 +469,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::hold(Output& out) {
   out.command_velocity.setZero(n_);
   out.ik_position = theta_;
   out.ik_velocity.setZero(n_);
+  out.status = StepStatus::RejectedInput;
+  return out.status;
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
@@ -751,12 +755,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     out.status = StepStatus::RejectedInput;
     return out.status;
   }
-  if (!input_valid(in)) {
-    d.flags.bad_input = true;
-    hold(out);
-    out.status = StepStatus::RejectedInput;
-    return out.status;
-  }
+  if (!input_valid(in)) return reject(out);
   const Scalar dt = Scalar(params_.dt);
   theta_start_ = theta_;
   // First evaluation at the start of the period: the diagnostics of the step.
@@ -767,11 +766,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   if (!detail::all_finite(d.eps) || !detail::all_finite(d.lambda)) {
     // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
     // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
-    d = Diagnostics{};
-    d.flags.bad_input = true;
-    hold(out);
-    out.status = StepStatus::RejectedInput;
-    return out.status;
+    return reject(out);
   }
   // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
   // minimum-norm correction grows, and one step of it moves a hand across its error further
