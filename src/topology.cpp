@@ -135,8 +135,16 @@ DualArmTopology make_dual_arm_topology(const Model& model, const std::string& ba
   std::vector<int> shared;
   model.joint_path(base_link, topo.split_link, shared);
   std::array<std::vector<int>, 2> own;
+  for (int k = 0; k < 2; ++k) model.joint_path(topo.split_link, tips[k], own[k]);
+  // A lock elsewhere would have no effect on the chains: say so rather than ignore it.
+  for (const auto& [index, value] : topo.locked) {
+    if (!contains(shared, index) && !contains(own[0], index) && !contains(own[1], index)) {
+      throw ModelError("locked joint " + quoted(model.joints()[index].name) +
+                       " is on neither arm chain nor the torso chain from " + quoted(base_link) +
+                       " to " + quoted(topo.split_link) + ": locking it would have no effect");
+    }
+  }
   for (int k = 0; k < 2; ++k) {
-    model.joint_path(topo.split_link, tips[k], own[k]);
     const std::string chain =
         std::string(k == 0 ? "left" : "right") + " arm chain to " + quoted(tips[k]);
     for (int index : own[k]) {

@@ -73,12 +73,17 @@ void check_joint(const urdf::Joint& j) {
   if (j.limits && !(j.limits->velocity > 0.0)) {
     throw ModelError(who + " has a non-positive velocity limit " + number(j.limits->velocity));
   }
+  if (j.limits && !(j.limits->effort >= 0.0)) {
+    throw ModelError(who + " has a negative or non-finite effort limit " +
+                     number(j.limits->effort));
+  }
   if (j.type == urdf::Joint::FLOATING) return;
   const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
   const double norm = axis.stableNorm();  // stable: a 1e155 component must not overflow
   if (!axis.allFinite() || !std::isfinite(norm) || norm < 1e-9) {
-    throw ModelError(who + " has a zero or invalid axis (" + number(axis.x()) + " " +
-                     number(axis.y()) + " " + number(axis.z()) + ")");
+    throw ModelError(who + " has a zero or non-finite axis (" + number(axis.x()) + " " +
+                     number(axis.y()) + " " + number(axis.z()) +
+                     "): an axis needs a finite direction of length 1e-9 or more");
   }
   if (j.type == urdf::Joint::PLANAR) return;
   if (j.limits) {
@@ -237,10 +242,18 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
       }
     }
   }
+  const auto movable = [&](const std::string& name) -> const Joint* {
+    for (const Joint& s : joints) {
+      if (s.name == name) return &s;
+    }
+    return nullptr;
+  };
   for (const Joint& j : joints) {
     if (j.mimic) {
-      bool found = false;
-      for (const Joint& s : joints) found = found || s.name == j.mimic->joint;
+      if (j.mimic->joint == j.name) {
+        throw ModelError("joint " + quoted(j.name) + " mimics itself");
+      }
+      const bool found = movable(j.mimic->joint) != nullptr;
       if (!found && std::find(fixed.begin(), fixed.end(), j.mimic->joint) != fixed.end()) {
         throw ModelError("joint " + quoted(j.name) + " mimics the fixed joint " +
                          quoted(j.mimic->joint) + " (a mimic needs a movable joint)");
@@ -248,6 +261,17 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
       if (!found) {
         throw ModelError("joint " + quoted(j.name) + " mimics the unknown joint " +
                          quoted(j.mimic->joint));
+      }
+      // A chain of mimics must end at a joint that moves by itself, not come back round.
+      std::string path = quoted(j.name);
+      const Joint* m = &j;
+      for (std::size_t steps = 0; m->mimic; ++steps) {
+        m = movable(m->mimic->joint);
+        if (m == nullptr) break;  // an unknown joint further on: reported at its own mimic
+        path += " -> " + quoted(m->name);
+        if (m == &j || steps == joints.size()) {
+          throw ModelError("the mimic joints from " + quoted(j.name) + " form a cycle: " + path);
+        }
       }
     }
   }

@@ -188,6 +188,14 @@ TEST(Topology, RejectsBadTorsoAndLockedNames) {
   lock.locked_joints["l_j2"] = 0.0;
   lock.locked_joints["l_j3"] = 0.0;
   expect_topology_error(m, "base_link", "l_tool", "r_tool", lock, {"left arm", "no movable joint"});
+  // A lock off both chains (the head) or above the base would change nothing: refused.
+  lock.locked_joints.clear();
+  lock.locked_joints["neck"] = 0.0;
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", lock, {"'neck'", "no effect"});
+  lock.locked_joints.clear();
+  lock.locked_joints["waist_yaw"] = 0.0;
+  expect_topology_error(m, "chest", "l_tool", "r_tool", lock, {"'waist_yaw'", "no effect"});
+  EXPECT_NO_THROW((void)make_dual_arm_topology(m, "base_link", "l_tool", "r_tool", lock));
 }
 
 }  // namespace

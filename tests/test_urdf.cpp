@@ -180,6 +180,39 @@ TEST(Urdf, RejectsMissingLinksAndMimicsOfUnknownJoints) {
                   {"'m'", "fixed joint 'f'"});
 }
 
+std::string mimic(const std::string& name, const std::string& parent, const std::string& child,
+                  const std::string& source) {
+  return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child +
+         "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+         "velocity=\"1\"/><mimic joint=\"" +
+         source + "\"/></joint>";
+}
+
+TEST(Urdf, RejectsMimicsOfThemselvesAndMimicCycles) {
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>";
+  expect_rejected(robot(kTwoLinks + mimic("m", "a", "b", "m")), {"'m'", "mimics itself"});
+  expect_rejected(robot(links + mimic("m1", "a", "b", "m2") + mimic("m2", "b", "c", "m1")),
+                  {"'m1' -> 'm2' -> 'm1'", "cycle"});
+  // A chain of mimics that ends at a joint moving by itself loads.
+  const Model m = eacik::load_urdf_string(
+      robot(links + revolute("src", "a", "b") + mimic("m", "b", "c", "src")));
+  EXPECT_EQ(m.joints()[m.find_joint("m")].mimic->joint, "src");
+}
+
+TEST(Urdf, RejectsNegativeEffortLimit) {
+  expect_rejected(robot(kTwoLinks + revolute("weak", "a", "b", "0 0 1",
+                                             "lower=\"-1\" upper=\"1\" effort=\"-5\" "
+                                             "velocity=\"2\"")),
+                  {"'weak'", "effort limit -5"});
+}
+
+TEST(Urdf, RejectsAnAxisShorterThanItsFloor) {
+  // Too short to carry a direction: refused, and the message says what length is needed.
+  expect_rejected(robot(kTwoLinks + revolute("short", "a", "b", "1e-10 0 0")),
+                  {"'short'", "length 1e-9"});
+}
+
 TEST(Urdf, RejectsRevoluteWithoutLimits) {
   expect_rejected(robot(kTwoLinks + "<joint name=\"free\" type=\"revolute\"><parent link=\"a\"/>"
                                     "<child link=\"b\"/><axis xyz=\"0 0 1\"/></joint>"),
