@@ -81,6 +81,34 @@ TEST(Baselines, ZnnContractsTheStackedError) {
   EXPECT_NEAR(out.diagnostics.eps[1] / f0, 1 - p.gain * p.dt, 0.01);
 }
 
+// A constant DLS damping is the law itself, not a sign of rank loss: an ordinary 2 cm transient
+// far from any singularity must not be reported as Degraded (it was, in 35 of 1000 periods).
+TEST(Baselines, ConstantDlsDampingIsNotDegraded) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  for (const auto mode : {eacik::DampingMode::Constant, eacik::DampingMode::Adaptive}) {
+    SolverParams p;
+    p.dls_mode = mode;
+    eacik::DlsIk<3, 8> dls(robot.model, robot.topo, p);
+    const eacik::DlsIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
+    dls.reset(q0.head<8>(), q0.tail<8>());
+    const auto& kin = dls.kinematics();
+    auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+    auto in = dls.make_input();
+    kin.forward(in.torso_position, q0.head<8>(), q0.tail<8>(), tl, tr);
+    in.reference[0].position = tl.position + Eigen::Vector3d(0.02, 0, 0);
+    in.reference[0].rotation = tl.rotation;
+    in.reference[1].position = tr.position + Eigen::Vector3d(0, 0.02, 0.01);
+    in.reference[1].rotation = tr.rotation;
+    auto out = dls.make_output();
+    int degraded = 0;
+    for (int i = 0; i < 1000; ++i) degraded += dls.step(in, out) == StepStatus::Degraded;
+    EXPECT_EQ(degraded, 0) << (mode == eacik::DampingMode::Constant ? "constant" : "adaptive");
+    EXPECT_LT(out.diagnostics.eps.head<2>().maxCoeff(), 1e-4);
+    // The damping is still reported as such.
+    EXPECT_GT(out.diagnostics.damping, mode == eacik::DampingMode::Constant ? 0.0 : -1.0);
+  }
+}
+
 // EAC-IK with the task-weighted right inverse, the per-arm feedforward, undamped J1k+ and a
 // vanishing gamma (C -> diag(lambda), so V' = -k V means eps' = -k eps) moves each hand along its
 // error at rate k: it is the ZNN law, to rounding, on the noisy Section 4 path. The 3x3 damping

@@ -415,6 +415,33 @@ TEST(Shaper, DiscretizationErrorIsSmallInRangeAndNaNOnOverflow) {
   EXPECT_TRUE(std::isnan(eacik::CommandShaper<double>(1e300, 1e3, 1e-3).discretization_error()));
 }
 
+// In float, Phi theta_c + G0 theta with theta_c = theta does not round back to theta: the shaper
+// settled up to 1.9e-5 rad off a held input, with a constant 1.4e-4 rad/s. In the deviation form
+// a held input is an exact equilibrium.
+TEST(Shaper, FloatCommandsRestExactlyOnAHeldInput) {
+  const eacik::CommandShaper<float> shaper(2.0f, 30.0f, 1e-3f);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-2.5f, 2.5f);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const float theta = u(rng);
+    float x1 = theta, x2 = 0;
+    for (int n = 0; n < 1000; ++n) shaper.advance(x1, x2, theta, 0.0f);
+    ASSERT_EQ(x1, theta) << trial;
+    ASSERT_EQ(x2, 0.0f) << trial;
+  }
+  // After a step, a state kept as theta_c stalls where its moves fall below half a float
+  // rounding unit of theta_c (3.5e-6 rad off 0.7 here); kept as theta_c - theta, as the solver
+  // keeps it, it settles onto the input like the double shaper (slow pole 8.04 1/s: e^-32 in 4 s).
+  float dev = -0.7f, vdev = 0;
+  for (int n = 0; n < 4000; ++n) shaper.advance_deviation(dev, vdev);
+  EXPECT_LT(std::abs(dev), 1e-12f);
+  EXPECT_LT(std::abs(vdev), 1e-11f);
+  const eacik::CommandShaper<double> twin(2.0, 30.0, 1e-3);
+  double ddev = -0.7, dvdev = 0;
+  for (int n = 0; n < 4000; ++n) twin.advance_deviation(ddev, dvdev);
+  EXPECT_NEAR(dev, ddev, 1e-3 * std::abs(ddev));  // float rounding over 4000 steps
+}
+
 // ---- Parameters -----------------------------------------------------------------------------
 
 void expect_invalid(const eacik::SolverParams& p, const std::string& needle) {
@@ -474,6 +501,63 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
                  }),
                  "shaper's discretization");
   EXPECT_NO_THROW(with([](auto& p) { p.shaper_frequency = 3e4; }).validate());  // omega dt = 30
+  // Enumerators that are not one of the enum's values (a cast from a bad integer).
+  expect_invalid(with([](auto& p) { p.integrator = static_cast<eacik::Integrator>(7); }),
+                 "integrator = 7");
+  expect_invalid(with([](auto& p) { p.activation = static_cast<eacik::Activation>(-1); }),
+                 "activation = -1");
+  expect_invalid(with([](auto& p) { p.dls_mode = static_cast<eacik::DampingMode>(2); }),
+                 "dls_mode = 2");
+  expect_invalid(with([](auto& p) { p.reduced_inverse = static_cast<eacik::ReducedInverse>(9); }),
+                 "reduced_inverse = 9");
+  // e^p of a metre-scale error overflowed to a numerical failure in every period with p = 1e4.
+  expect_invalid(with([](auto& p) { p.power_sigmoid_exponent = 16; }),
+                 "power_sigmoid_exponent = 16");
+  EXPECT_NO_THROW(with([](auto& p) { p.power_sigmoid_exponent = 15; }).validate());
+  // "Never" is a valid threshold.
+  EXPECT_NO_THROW(with([](auto& p) {
+                    p.degraded_error = std::numeric_limits<double>::infinity();
+                    p.substep_error = std::numeric_limits<double>::infinity();
+                  }).validate());
+  expect_invalid(with([](auto& p) { p.degraded_error = std::nan(""); }), "degraded_error = nan");
+}
+
+// The paper's integrator at dt = 50 ms (k dt = 7.5) made the error grow from 0.04 to 0.2: a gain
+// beyond the integrator's stability bound on V' = -k V is refused, with the way out.
+TEST(Params, GainBeyondTheIntegratorsStabilityIsRefused) {
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.dt = 0.05;
+  expect_invalid(p, "gain = 150");
+  expect_invalid(p, "stability bound 0.947");
+  p.dt = 6e-3;  // k dt = 0.9
+  EXPECT_NO_THROW(p.validate());
+  p.substeps = p.max_substeps = 2;  // k h = 0.45 with h = dt / 2
+  p.dt = 0.012;
+  EXPECT_NO_THROW(p.validate());
+  eacik::SolverParams e = eacik::SolverParams::paper();
+  e.integrator = eacik::Integrator::Euler;
+  e.dt = 0.02;  // k dt = 3
+  expect_invalid(e, "stability bound 2");
+  e.matched_decay = true;  // every step decays by e^(-k h), whatever k h
+  EXPECT_NO_THROW(e.validate());
+}
+
+// Parameters are validated in double; a float solver must also be able to hold them.
+TEST(Params, FloatSolversRefuseValuesFloatCannotHold) {
+  eacik::SolverParams p;
+  EXPECT_NO_THROW(p.validate<float>());
+  p.gamma = 1e39;  // finite in double, inf in float: every period would be rejected
+  EXPECT_NO_THROW(p.validate<double>());
+  try {
+    p.validate<float>();
+    ADD_FAILURE() << "expected ParameterError";
+  } catch (const eacik::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("gamma = 1e+39"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scalar type"), std::string::npos) << e.what();
+  }
+  p.gamma = 100;
+  p.reduced_singular_threshold = 1e-50;  // positive in double, 0 in float
+  EXPECT_THROW(p.validate<float>(), eacik::ParameterError);
 }
 
 }  // namespace

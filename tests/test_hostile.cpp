@@ -35,14 +35,24 @@ struct Rig {
       in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
     }
     EXPECT_TRUE(ik.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
+    reset(q1, q2);
+  }
+  // Restarts the solver there, and `out` with it: out.command_position is the command last sent.
+  void reset(const S::ArmVector& q1, const S::ArmVector& q2) {
     ik.reset(q1, q2);
+    out = ik.make_output();
   }
   // Steps n times and checks that every command is finite and inside the limits.
   void run_checked(int n) {
     for (int i = 0; i < n; ++i) {
+      const S::JointVector sent = out.command_position;
       ik.step(in, out);
       ASSERT_TRUE(out.command_position.allFinite() && out.command_velocity.allFinite());
       for (int j = 0; j < 16; ++j) {
+        // The position stream keeps the speed limit too, as a drive following it sees it.
+        ASSERT_LE(std::abs(out.command_position[j] - sent[j]),
+                  ik.speed_limit()[j] * ik.params().dt * (1 + 1e-12))
+            << "joint " << j << " period " << i;
         ASSERT_GE(out.command_position[j], ik.lower_limit()[j]);
         ASSERT_LE(out.command_position[j], ik.upper_limit()[j]);
         ASSERT_LE(std::abs(out.command_velocity[j]), ik.speed_limit()[j] * (1 + 1e-12));
@@ -126,6 +136,34 @@ TEST(Hostile, RejectedPeriodStopsTheShaper) {
   EXPECT_LT(rig.out.command_velocity.cwiseAbs().maxCoeff(), 0.5 * moving);
   std::cout << "[ figures  ] command speed before the held period " << moving << " rad/s, after "
             << rig.out.command_velocity.cwiseAbs().maxCoeff() << " rad/s\n";
+}
+
+// An Output of the wrong size cannot be written, but the solver stops all the same: the next
+// valid period starts from rest, as after any rejected input (it carried on at full speed). Only
+// run-time sizes can be wrong.
+TEST(Hostile, WrongSizedOutputStopsTheShaperToo) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  using D = eacik::DynamicEacIk;
+  D ik(robot.model, robot.topo, SolverParams::recommended());
+  const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+  ik.reset(posture.head(8), posture.tail(8));
+  D::Input in = ik.make_input();
+  D::Output out = ik.make_output();
+  const auto& kin = ik.kinematics();
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  kin.forward(in.torso_position, posture.head(8), posture.tail(8), tl, tr);
+  in.reference[0].position = tl.position + Eigen::Vector3d(0.0, 0.05, 0.0);
+  in.reference[0].rotation = tl.rotation;
+  in.reference[1].position = tr.position + Eigen::Vector3d(0.0, 0.05, 0.0);
+  in.reference[1].rotation = tr.rotation;
+  for (int i = 0; i < 30; ++i) ik.step(in, out);
+  const double moving = out.command_velocity.cwiseAbs().maxCoeff();
+  ASSERT_GT(moving, 1e-2);
+  D::Output wrong;  // empty vectors
+  ASSERT_EQ(ik.step(in, wrong), StepStatus::RejectedInput);
+  EXPECT_TRUE(wrong.diagnostics.flags.bad_input);
+  ASSERT_NE(ik.step(in, out), StepStatus::RejectedInput);
+  EXPECT_LT(out.command_velocity.cwiseAbs().maxCoeff(), 0.5 * moving);
 }
 
 // A valid but extreme gamma (1e308) and a finite reference 10 km away overflow gamma * eps: the
@@ -253,12 +291,12 @@ TEST(Hostile, ConfigurationsAtTheLimitsAndAStraightArm) {
   // Every joint exactly at its lower limit, then at its upper limit.
   for (const bool upper : {false, true}) {
     const S::JointVector q = upper ? rig.ik.upper_limit() : rig.ik.lower_limit();
-    rig.ik.reset(q.head<8>(), q.tail<8>());
+    rig.reset(q.head<8>(), q.tail<8>());
     rig.run_checked(500);
   }
   // Zero configuration: both arms straight out (elbow at its limit 0, a singular pose), with the
   // references a few centimetres away.
-  rig.ik.reset(S::ArmVector::Zero(), S::ArmVector::Zero());
+  rig.reset(S::ArmVector::Zero(), S::ArmVector::Zero());
   const auto& kin = rig.ik.kinematics();
   auto tl = kin.make_tip(0), tr = kin.make_tip(1);
   kin.forward(rig.in.torso_position, S::ArmVector::Zero(), S::ArmVector::Zero(), tl, tr);

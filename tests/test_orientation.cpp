@@ -131,6 +131,55 @@ TEST(Orientation, RpyRoundTripAndConvention) {
   EXPECT_MAT_NEAR(eacik::rotation_to_rpy<double>(R), rpy, 1e-14);
 }
 
+TEST(Orientation, RpyAtGimbalLockRebuildsTheRotation) {
+  // At pitch = +-pi/2 only yaw - roll (or yaw + roll) is defined; the angles returned must still
+  // give R back (taken from rounding-level entries they were off by 0.38).
+  for (const double pitch : {M_PI / 2, -M_PI / 2}) {
+    for (const double roll : {0.3, -2.0, 3.0}) {
+      const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(roll, pitch, 0.7));
+      const Vector3d rpy = eacik::rotation_to_rpy<double>(R);
+      EXPECT_DOUBLE_EQ(rpy[0], 0.0);
+      EXPECT_MAT_NEAR(eacik::rpy_to_rotation<double>(rpy), R, 1e-15);
+    }
+  }
+  // Just off it, the ordinary formulas: the rotation is rebuilt to cos(pitch)-level accuracy.
+  const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.3, M_PI / 2 - 1e-7, 0.7));
+  EXPECT_MAT_NEAR(eacik::rpy_to_rotation<double>(eacik::rotation_to_rpy<double>(R)), R, 1e-9);
+}
+
+TEST(Orientation, EulerErrorIsSmallAcrossPitchHalfPi) {
+  // Two rotations 2 mrad apart on either side of pitch = pi/2 (|cos(pitch)| = 1e-3, not flagged
+  // singular): measured to the standard angles of R_ref, the error read (pi, 0, pi).
+  const Matrix3d R_ref = eacik::rpy_to_rotation<double>(Vector3d(0.3, M_PI / 2 - 1e-3, 0.7));
+  const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.3, M_PI / 2 + 1e-3, 0.7));
+  EXPECT_NEAR(eacik::so3_log<double>(Matrix3d(R_ref * R.transpose())).norm(), 2e-3, 1e-12);
+  const Vector3d e = eacik::EulerZYX::orientation_error<double>(R_ref, R);
+  EXPECT_MAT_NEAR(e, Vector3d(0, 2e-3, 0), 1e-9);
+  // Where the standard angles are the nearer, they are used, unchanged.
+  const Matrix3d R2 = eacik::rpy_to_rotation<double>(Vector3d(0.31, 0.5, 0.69));
+  const Vector3d d = eacik::rotation_to_rpy<double>(R_ref) - eacik::rotation_to_rpy<double>(R2);
+  EXPECT_EQ(eacik::EulerZYX::orientation_error<double>(R_ref, R2), d);
+}
+
+TEST(Orientation, EulerReferenceRateIsTheErrorRateOnBothAngleTriples) {
+  // d/dt of orientation_error(R_ref(t), R) with R_ref' = [w]x R_ref must be reference_rate(),
+  // whether the error is measured to R_ref's standard angles or to its second triple.
+  const Vector3d w(0.1, 0.2, -0.3);
+  const Matrix3d R_ref = eacik::rpy_to_rotation<double>(Vector3d(0.3, M_PI / 2 - 0.3, 0.7));
+  for (const double current_pitch : {M_PI / 2 - 0.5, M_PI / 2 + 0.3}) {
+    const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.2, current_pitch, 0.6));
+    const double h = 1e-6;
+    const auto error_at = [&](double t) {
+      return eacik::EulerZYX::orientation_error<double>(
+          Matrix3d(eacik::so3_exp<double>(Vector3d(t * w)) * R_ref), R);
+    };
+    const Vector3d fd = (error_at(h) - error_at(-h)) / (2 * h);
+    Vector3d rate;
+    ASSERT_TRUE(eacik::EulerZYX::reference_rate<double>(R_ref, R, w, rate));
+    EXPECT_MAT_NEAR(rate, fd, 1e-8) << "current pitch " << current_pitch;
+  }
+}
+
 TEST(Orientation, WrapAngle) {
   EXPECT_NEAR(eacik::wrap_angle(3 * M_PI), M_PI, 1e-12);
   EXPECT_NEAR(eacik::wrap_angle(-M_PI), M_PI, 1e-12);
@@ -164,7 +213,7 @@ TEST(Orientation, EulerSingularityIsDetected) {
   const Matrix3d R = eacik::rpy_to_rotation<double>(Vector3d(0.0, -M_PI / 2, 0.0));
   EXPECT_FALSE(eacik::EulerZYX::to_task_jacobian(R, J));
   Vector3d rate;
-  EXPECT_FALSE(eacik::EulerZYX::reference_rate<double>(R, Vector3d(0.1, 0.2, 0.3), rate));
+  EXPECT_FALSE(eacik::EulerZYX::reference_rate<double>(R, R, Vector3d(0.1, 0.2, 0.3), rate));
 }
 
 TEST(Orientation, EulerTaskJacobianMatchesFiniteDifferencesOnThePaperModel) {

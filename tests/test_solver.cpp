@@ -6,10 +6,13 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "solver_fixture.hpp"
 
@@ -93,7 +96,8 @@ void reduced_pair(const S& ik, const typename S::ArmVector& q1, const typename S
     J[k] = tip.jacobian;
     EXPECT_TRUE(Orientation::to_task_jacobian(tip.rotation, J[k]));
     Eigen::Vector3d rate = Eigen::Vector3d::Zero();
-    EXPECT_TRUE(Orientation::template reference_rate<double>(r.rotation, r.angular_velocity, rate));
+    EXPECT_TRUE(Orientation::template reference_rate<double>(r.rotation, tip.rotation,
+                                                             r.angular_velocity, rate));
     a[k] << r.linear_velocity, rate;
     a[k] -= J[k].leftCols<3>() * Eigen::Vector3d(in.torso_velocity);
   }
@@ -446,6 +450,46 @@ TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
   EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
   EXPECT_GT(far.error[1], 1.0);
   EXPECT_TRUE(q2.allFinite());
+  // Bad options: a NaN tolerance made every error "within" it, a false success at iteration 0.
+  right.position -= Eigen::Vector3d(2.0, 0.0, 0.0);
+  for (const auto& [change, needle] :
+       std::vector<std::pair<std::function<void(eacik::StaticSolveOptions&)>, std::string>>{
+           {[](auto& o) { o.tolerance = std::nan(""); }, "options.tolerance"},
+           {[](auto& o) { o.max_iterations = -5; }, "options.max_iterations"},
+           {[](auto& o) { o.damping = std::nan(""); }, "options.damping"},
+           {[](auto& o) { o.max_step = 0; }, "options.max_step"}}) {
+    eacik::StaticSolveOptions options;
+    change(options);
+    q1 = posture.head<8>();
+    q2 = posture.tail<8>();
+    const auto bad = ik.solve_static(qb, left, right, q1, q2, options);
+    EXPECT_FALSE(bad.converged);
+    EXPECT_NE(bad.message.find(needle), std::string::npos) << bad.message;
+    EXPECT_EQ(q1, posture.head<8>());  // untouched
+  }
+}
+
+TEST(SolverPosture, TargetsOutsideTheLimitsAreRefusedByName) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  eacik::PaperEacIk ik(robot.model, robot.topo, eacik::SolverParams::recommended());
+  eacik::PaperEacIk::JointVector target = eacik::paper::comfort_posture();
+  EXPECT_NO_THROW(ik.set_posture(target));
+  target[10] = 100.0;
+  try {
+    ik.set_posture(target);
+    ADD_FAILURE() << "expected ParameterError";
+  } catch (const eacik::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + robot.topo.arm_names(robot.model, 1)[2] + "'"),
+              std::string::npos)
+        << e.what();
+  }
+  eacik::DynamicEacIk dyn(robot.model, robot.topo);
+  try {
+    dyn.set_posture(Eigen::VectorXd::Zero(3));
+    ADD_FAILURE() << "expected ParameterError";
+  } catch (const eacik::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("got 3"), std::string::npos) << e.what();
+  }
 }
 
 // The posture objective on a continuous joint pulls toward the nearest turn of its target: a

@@ -82,14 +82,21 @@ Eigen::Matrix<Scalar, 3, 3> rpy_to_rotation(const Eigen::Matrix<Scalar, 3, 1>& r
       .toRotationMatrix();
 }
 
-/// Roll-pitch-yaw [rad] of R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-pi/2, pi/2].
+/// Roll-pitch-yaw [rad] of R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-pi/2, pi/2]; at pitch =
+/// +-pi/2 (gimbal lock) roll is 0 and yaw carries the whole rotation about the vertical.
 template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 1> rotation_to_rpy(const Eigen::Matrix<Scalar, 3, 3>& R) {
   using std::atan2;
   using std::sqrt;
   const Scalar cp = sqrt(R(0, 0) * R(0, 0) + R(1, 0) * R(1, 0));
-  return Eigen::Matrix<Scalar, 3, 1>(atan2(R(2, 1), R(2, 2)), atan2(-R(2, 0), cp),
-                                     atan2(R(1, 0), R(0, 0)));
+  const Scalar pitch = atan2(-R(2, 0), cp);
+  // With cos(pitch) near rounding, R's first column and last row hold only rounding, and roll
+  // and yaw taken from them would not rebuild R; the second column gives yaw - roll (or yaw +
+  // roll) at pitch = +-pi/2, accurate to cos(pitch), which is then below sqrt(epsilon).
+  if (cp < sqrt(Eigen::NumTraits<Scalar>::epsilon())) {
+    return Eigen::Matrix<Scalar, 3, 1>(Scalar(0), pitch, atan2(-R(0, 1), R(1, 1)));
+  }
+  return Eigen::Matrix<Scalar, 3, 1>(atan2(R(2, 1), R(2, 2)), pitch, atan2(R(1, 0), R(0, 0)));
 }
 
 /// T(rpy) with angular velocity w = T(rpy) d(rpy)/dt, w in the base frame [rad/s].
@@ -119,9 +126,9 @@ struct RotationVector {
   static bool to_task_jacobian(const Eigen::Matrix<Scalar, 3, 3>&, Eigen::MatrixBase<Derived>&) {
     return true;
   }
-  /// Reference orientation rate in this convention: w_ref itself [rad/s].
+  /// Reference orientation rate in this convention: w_ref itself [rad/s] (R_ref, R unused).
   template <typename Scalar>
-  static bool reference_rate(const Eigen::Matrix<Scalar, 3, 3>&,
+  static bool reference_rate(const Eigen::Matrix<Scalar, 3, 3>&, const Eigen::Matrix<Scalar, 3, 3>&,
                              const Eigen::Matrix<Scalar, 3, 1>& w_ref,
                              Eigen::Matrix<Scalar, 3, 1>& rate) {
     rate = w_ref;
@@ -135,12 +142,31 @@ struct EulerZYX {
   static constexpr const char* kName = "euler_zyx";  ///< for logs and CSV files
   static constexpr double kSingularCosPitch = 1e-6;  ///< |cos(pitch)| below this is singular
 
-  /// Orientation error wrap(phi(R_ref) - phi(R)) [rad].
+  /// Orientation error wrap(phi_ref - phi(R)) [rad], phi_ref the angles of R_ref nearer phi(R):
+  /// R_ref is both phi(R_ref) and (roll + pi, pi - pitch, yaw + pi), and near pitch = +-pi/2
+  /// the second can be the nearer; measured to the first, a small rotation across pitch = pi/2
+  /// would read as an error of pi in roll and yaw.
   template <typename Scalar>
   static Eigen::Matrix<Scalar, 3, 1> orientation_error(const Eigen::Matrix<Scalar, 3, 3>& R_ref,
                                                        const Eigen::Matrix<Scalar, 3, 3>& R) {
-    const Eigen::Matrix<Scalar, 3, 1> d = rotation_to_rpy(R_ref) - rotation_to_rpy(R);
-    return Eigen::Matrix<Scalar, 3, 1>(wrap_angle(d[0]), wrap_angle(d[1]), wrap_angle(d[2]));
+    bool flipped = false;
+    return error_and_branch<Scalar>(rotation_to_rpy(R_ref), rotation_to_rpy(R), flipped);
+  }
+  /// The error of orientation_error() from both angle triples, and whether R_ref's second triple
+  /// (roll + pi, pi - pitch, yaw + pi) gave it.
+  template <typename Scalar>
+  static Eigen::Matrix<Scalar, 3, 1> error_and_branch(const Eigen::Matrix<Scalar, 3, 1>& rpy_ref,
+                                                      const Eigen::Matrix<Scalar, 3, 1>& rpy,
+                                                      bool& flipped) {
+    using V = Eigen::Matrix<Scalar, 3, 1>;
+    const auto wrapped = [](const V& d) {
+      return V(wrap_angle(d[0]), wrap_angle(d[1]), wrap_angle(d[2]));
+    };
+    const V d = wrapped(rpy_ref - rpy);
+    const Scalar pi = Scalar(M_PI);
+    const V d2 = wrapped(V(rpy_ref[0] + pi, pi - rpy_ref[1], rpy_ref[2] + pi) - rpy);
+    flipped = d2.squaredNorm() < d.squaredNorm();
+    return flipped ? d2 : d;
   }
   /// T(phi)^-1 in closed form; false when cos(pitch) is too small.
   template <typename Scalar>
@@ -166,14 +192,21 @@ struct EulerZYX {
     }
     return true;
   }
-  /// Reference rate d(phi_ref)/dt = T(phi_ref)^-1 w_ref [rad/s]; false at the singularity.
+  /// Reference rate d(phi_ref)/dt = T(phi_ref)^-1 w_ref [rad/s] of the angle triple that
+  /// orientation_error(R_ref, R) measures to (on the second, pitch runs backwards); false at the
+  /// singularity.
   template <typename Scalar>
   static bool reference_rate(const Eigen::Matrix<Scalar, 3, 3>& R_ref,
+                             const Eigen::Matrix<Scalar, 3, 3>& R,
                              const Eigen::Matrix<Scalar, 3, 1>& w_ref,
                              Eigen::Matrix<Scalar, 3, 1>& rate) {
+    const Eigen::Matrix<Scalar, 3, 1> rpy_ref = rotation_to_rpy(R_ref);
     Eigen::Matrix<Scalar, 3, 3> Tinv = Eigen::Matrix<Scalar, 3, 3>::Identity();
-    if (!rate_matrix_inverse<Scalar>(rotation_to_rpy(R_ref), Tinv)) return false;
+    if (!rate_matrix_inverse<Scalar>(rpy_ref, Tinv)) return false;
     rate.noalias() = Tinv * w_ref;
+    bool flipped = false;
+    (void)error_and_branch<Scalar>(rpy_ref, rotation_to_rpy(R), flipped);
+    if (flipped) rate[1] = -rate[1];
     return true;
   }
 };

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "eacik/errors.hpp"
 #include "eacik/shaper.hpp"
@@ -52,7 +53,7 @@ struct SolverParams {
   Integrator integrator = Integrator::AdamsBashforthMoulton;  ///< the paper's multistep method
   int substeps = 1;      ///< integration sub-steps per period, each with fresh kinematics [-]
   int max_substeps = 1;  ///< > substeps: adaptive, this many in large transients or rank loss
-  double substep_error = 1e-2;         ///< adaptive sub-steps when max eps exceeds this [w]
+  double substep_error = 1e-2;  ///< adaptive sub-steps when max eps exceeds this (inf: never) [w]
   double substep_singular = 0.15;      ///< ... or when sigma_min(N) is below this (EAC-IK only) [-]
   double substep_singular_step = 0.5;  ///< ... and its correction would move a hand by more
                                        ///< than this fraction of max eps in one period [-]
@@ -76,15 +77,16 @@ struct SolverParams {
   double limit_avoidance_gain = 0.0;  ///< secondary: -k_l grad H(q), projected [rad/s]; 0 = off
 
   double max_joint_speed = std::numeric_limits<double>::infinity();  ///< cap on every joint [rad/s]
-  double degraded_error = 1e-3;  ///< damped 3x3 solve with max eps above this = degraded [w]
+  double degraded_error = 1e-3;  ///< damped solve with max eps above this = degraded (inf: never)
+                                 ///< [w]
   /// step() rejects an input coefficient (reference position or velocity, torso position or
   /// rate, secondary rate) above this in magnitude [m], [rad], [m/s], [rad/s]: beyond any robot's
   /// scale, and far from where the error norms overflow.
   double input_limit = 1e6;
 
   Activation activation = Activation::Linear;  ///< ZNN activation
-  double power_sigmoid_exponent = 3.0;         ///< p of the power-sigmoid (>= 1; 3 in ZNN use) [-]
-  double power_sigmoid_slope = 4.0;            ///< xi of the power-sigmoid (> 0) [-]
+  double power_sigmoid_exponent = 3.0;  ///< p of the power-sigmoid (in [1, 15]; 3 in ZNN use) [-]
+  double power_sigmoid_slope = 4.0;     ///< xi of the power-sigmoid (> 0) [-]
   DampingMode dls_mode = DampingMode::Adaptive;  ///< DLS baseline damping
   double dls_damping = 1e-2;                     ///< DLS mu (constant) or mu_max (adaptive) [-]
   double dls_singular_threshold = 5e-2;          ///< DLS sigma_0 [m]
@@ -105,14 +107,48 @@ struct SolverParams {
     return p;
   }
 
-  /// Throws ParameterError naming the first bad field and its value.
+  /// Largest gain * dt / substeps at which the integrator is stable on V' = -k V (eq. 24) without
+  /// matched_decay: explicit Euler 2, Adams-Bashforth-Moulton 5 PECE 0.947
+  /// (bench/abm_stability.py).
+  static constexpr double kEulerStability = 2.0, kAbmStability = 0.947;
+
+  /// Throws ParameterError naming the first bad field and its value. Scalar: the solver's scalar
+  /// type, in which every value must stay finite (and positive ones non-zero).
+  template <typename Scalar = double>
   void validate() const {
-    const auto positive = [](const char* name, double v) {
+    const auto representable = [](const char* name, double v) {
+      if constexpr (!std::is_same_v<Scalar, double>) {
+        if (!std::isfinite(double(Scalar(v))) || (v != 0.0 && Scalar(v) == Scalar(0))) {
+          fail(name, v, "is out of the range of the solver's scalar type");
+        }
+      }
+    };
+    const auto positive = [&](const char* name, double v) {
       if (!(v > 0.0) || !std::isfinite(v)) fail(name, v, "must be positive and finite");
+      representable(name, v);
     };
-    const auto non_negative = [](const char* name, double v) {
+    const auto non_negative = [&](const char* name, double v) {
       if (!(v >= 0.0) || !std::isfinite(v)) fail(name, v, "must be non-negative and finite");
+      representable(name, v);
     };
+    // A threshold that may be +inf, for "never".
+    const auto threshold = [&](const char* name, double v) {
+      if (!(v >= 0.0)) fail(name, v, "must be non-negative (inf: never)");
+      if (std::isfinite(v)) representable(name, v);
+    };
+    if (integrator != Integrator::Euler && integrator != Integrator::AdamsBashforthMoulton) {
+      fail("integrator", double(static_cast<int>(integrator)), "is not an Integrator");
+    }
+    if (reduced_inverse != ReducedInverse::MinimumNorm &&
+        reduced_inverse != ReducedInverse::TaskWeighted) {
+      fail("reduced_inverse", double(static_cast<int>(reduced_inverse)), "is not a ReducedInverse");
+    }
+    if (activation != Activation::Linear && activation != Activation::PowerSigmoid) {
+      fail("activation", double(static_cast<int>(activation)), "is not an Activation");
+    }
+    if (dls_mode != DampingMode::Constant && dls_mode != DampingMode::Adaptive) {
+      fail("dls_mode", double(static_cast<int>(dls_mode)), "is not a DampingMode");
+    }
     positive("position_weight", position_weight);
     positive("orientation_weight", orientation_weight);
     positive("gamma", gamma);
@@ -137,12 +173,28 @@ struct SolverParams {
     if (max_substeps < substeps || max_substeps > 1000) {
       fail("max_substeps", max_substeps, "must be in [substeps, 1000]");
     }
+    // Beyond the integrator's stability bound the errors grow instead of decaying. matched_decay
+    // keeps every Euler step at a decay of e^(-k h), whatever k h is.
+    if (!(matched_decay && integrator == Integrator::Euler)) {
+      const double kh = gain * dt / substeps;
+      const bool abm = integrator == Integrator::AdamsBashforthMoulton;
+      const double bound = abm ? kAbmStability : kEulerStability;
+      if (!(kh < bound)) {
+        std::ostringstream why;
+        why.precision(4);
+        why << "with dt = " << dt << " and substeps = " << substeps
+            << ", gain * dt / substeps = " << kh << " is beyond the stability bound " << bound
+            << " of " << (abm ? "Adams-Bashforth-Moulton" : "Euler")
+            << ": lower the gain or dt, add substeps, or use Euler with matched_decay";
+        fail("gain", gain, why.str().c_str());
+      }
+    }
     if (integrator == Integrator::AdamsBashforthMoulton && max_substeps != substeps) {
       fail(
           "max_substeps", max_substeps,
           "must equal substeps with AdamsBashforthMoulton (a multistep method needs a fixed step)");
     }
-    non_negative("substep_error", substep_error);
+    threshold("substep_error", substep_error);
     non_negative("substep_singular", substep_singular);
     non_negative("substep_singular_step", substep_singular_step);
     non_negative("substep_singular_floor", substep_singular_floor);
@@ -153,10 +205,13 @@ struct SolverParams {
     non_negative("posture_gain", posture_gain);
     non_negative("limit_avoidance_gain", limit_avoidance_gain);
     if (!(max_joint_speed > 0.0)) fail("max_joint_speed", max_joint_speed, "must be positive");
-    non_negative("degraded_error", degraded_error);
+    if (std::isfinite(max_joint_speed)) representable("max_joint_speed", max_joint_speed);
+    threshold("degraded_error", degraded_error);
     if (!(input_limit > 0.0)) fail("input_limit", input_limit, "must be positive");
-    if (!(power_sigmoid_exponent >= 1.0) || !std::isfinite(power_sigmoid_exponent)) {
-      fail("power_sigmoid_exponent", power_sigmoid_exponent, "must be finite and >= 1");
+    if (std::isfinite(input_limit)) representable("input_limit", input_limit);
+    // e^p must stay finite for any error a robot can have: 1e20 ^ 15 does.
+    if (!(power_sigmoid_exponent >= 1.0 && power_sigmoid_exponent <= 15.0)) {
+      fail("power_sigmoid_exponent", power_sigmoid_exponent, "must be in [1, 15]");
     }
     positive("power_sigmoid_slope", power_sigmoid_slope);
     non_negative("dls_damping", dls_damping);

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,19 +33,46 @@ class CommandShaper {
     M(3, 5) = 1.0;
     const Eigen::Matrix<double, 6, 6> E = expm(M * double(dt));
     phi_ = E.block<2, 2>(0, 0).cast<Scalar>();
-    g0_ = E.block<2, 2>(0, 2).cast<Scalar>();
-    g1_ = E.block<2, 2>(0, 4).cast<Scalar>();
+    // The equilibria of eq. 31 say (Phi + G0) [1; 0] = [1; 0] for a held input and
+    // Phi [0; 1] + G0 [0; 1] + G1 [1; 0] = [dt; 1] for a ramp tracked; how far the input blocks
+    // miss them measures the exponential's accuracy (advance_deviation() assumes them).
+    const Eigen::Matrix2d phi = E.block<2, 2>(0, 0), g0 = E.block<2, 2>(0, 2),
+                          g1 = E.block<2, 2>(0, 4);
+    const double hold[2] = {phi(0, 0) + g0(0, 0), phi(1, 0) + g0(1, 0)};
+    const double d = double(dt);
+    const double ramp[2] = {phi(0, 1) + g0(0, 1) + g1(0, 0), phi(1, 1) + g0(1, 1) + g1(1, 0)};
+    const double e[4] = {std::abs(hold[0] - 1), std::abs(hold[1]) * d, std::abs(ramp[0] - d) / d,
+                         std::abs(ramp[1] - 1)};
+    for (double v : e) {
+      if (std::isnan(v)) {
+        discretization_error_ = v;
+        break;
+      }
+      discretization_error_ = std::max(discretization_error_, v);
+    }
+  }
+
+  /// One period in deviation form: dev = theta_c - theta [rad] and vdev = theta_c' - theta'
+  /// [rad/s] at the period's start, for an input theta moving at a constant theta' over the
+  /// period; on return, the same at its end. The equilibria are built in (the input's own terms
+  /// cancel: G0 and G1 are not needed), so a command at rest on a held input, or on a ramp,
+  /// stays there exactly in any precision; the solver keeps its shaper state this way.
+  void advance_deviation(Scalar& dev, Scalar& vdev) const {
+    const Scalar d = phi_(0, 0) * dev + phi_(0, 1) * vdev;
+    const Scalar v = phi_(1, 0) * dev + phi_(1, 1) * vdev;
+    dev = d;
+    vdev = v;
   }
 
   /// One period for one joint: state (x1, x2) [rad, rad/s] moves on while the input goes
-  /// linearly from theta0 at rate theta_rate [rad/s] (and theta' = theta_rate).
+  /// linearly from theta0 at rate theta_rate [rad/s] (and theta' = theta_rate). Through
+  /// advance_deviation(); x1 itself is rounded to the grid of its own magnitude each period, so in
+  /// float a state kept as x1 settles to within about 1e-5 rad of a held input, not onto it.
   void advance(Scalar& x1, Scalar& x2, Scalar theta0, Scalar theta_rate) const {
-    const Scalar y1 = phi_(0, 0) * x1 + phi_(0, 1) * x2 + g0_(0, 0) * theta0 +
-                      (g0_(0, 1) + g1_(0, 0)) * theta_rate;
-    const Scalar y2 = phi_(1, 0) * x1 + phi_(1, 1) * x2 + g0_(1, 0) * theta0 +
-                      (g0_(1, 1) + g1_(1, 0)) * theta_rate;
-    x1 = y1;
-    x2 = y2;
+    Scalar dev = x1 - theta0, vdev = x2 - theta_rate;
+    advance_deviation(dev, vdev);
+    x1 = (theta0 + theta_rate * dt_) + dev;
+    x2 = theta_rate + vdev;
   }
 
   /// Vector form: every joint at once.
@@ -63,31 +91,12 @@ class CommandShaper {
     return sqrt((num_re * num_re + num_im * num_im) / (den_re * den_re + den_im * den_im));
   }
 
-  /// How far one period of the discretization is from the exact equilibria of eq. 31, each per
-  /// unit input: a constant theta held (theta_c = theta, theta_c' = 0) and a ramp tracked
-  /// (theta_c = theta, theta_c' = theta'). Rounding gives about 1e-13 at the paper's settings;
-  /// the error grows with omega * dt (at dt = 1 ms about 2e-7 at 1e3, 2e-5 at 1e4), NaN where the
+  /// How far the discretization's exponential, computed in double, is from the exact equilibria
+  /// of eq. 31, each per unit input: a constant theta held (theta_c = theta, theta_c' = 0) and a
+  /// ramp tracked (theta_c = theta, theta_c' = theta'). Rounding gives about 3e-15 at the paper's
+  /// settings; the error grows with omega * dt (about 2e-7 at omega * dt = 1e3), NaN where the
   /// matrix exponential overflows (omega^2 * dt or xi * omega * dt beyond about 1e150).
-  double discretization_error() const {
-    const double dt = double(dt_);
-    double a = 1, b = 0, c = 0, d = 1;
-    const auto step = [this](double& x1, double& x2, double theta0, double rate) {
-      Scalar y1(x1), y2(x2);
-      advance(y1, y2, Scalar(theta0), Scalar(rate));
-      x1 = double(y1);
-      x2 = double(y2);
-    };
-    step(a, b, 1.0, 0.0);  // unit step, at rest on it
-    step(c, d, 0.0, 1.0);  // unit ramp [rad/s], on it
-    using std::abs;
-    const double e[4] = {abs(a - 1), abs(b) * dt, abs(c - dt) / dt, abs(d - 1)};
-    double worst = 0;
-    for (double v : e) {
-      if (std::isnan(v)) return v;
-      if (v > worst) worst = v;
-    }
-    return worst;
-  }
+  double discretization_error() const { return discretization_error_; }
 
   Scalar xi() const { return xi_; }            ///< damping ratio [-]
   Scalar omega() const { return omega_; }      ///< natural frequency [rad/s]
@@ -117,7 +126,8 @@ class CommandShaper {
   }
 
   Scalar xi_, omega_, dt_;
-  Matrix2 phi_, g0_, g1_;
+  Matrix2 phi_;
+  double discretization_error_ = 0;
 };
 
 }  // namespace eacik

@@ -65,9 +65,9 @@ inline const char* to_string(StepStatus s) {
 
 /// Why a step got its status (several may hold).
 struct StepFlags {
-  bool velocity_limited = false;      ///< joint rates scaled down uniformly to the speed limits
-  bool position_limited = false;      ///< a joint rate or command was held at a position limit
-  bool damped = false;                ///< the reduced (or stacked) solve was damped
+  bool velocity_limited = false;  ///< joint rates scaled down uniformly to the speed limits
+  bool position_limited = false;  ///< a joint rate or command was held at a position limit
+  bool damped = false;  ///< the solve was damped near rank loss (not DLS's constant damping)
   bool orientation_singular = false;  ///< Euler ZYX at pitch = +-pi/2 (orientation rows dropped)
   bool numerical_failure = false;     ///< a non-finite rate was replaced by zero
   bool bad_input = false;             ///< the input was rejected (see StepStatus::RejectedInput)
@@ -193,15 +193,27 @@ class DualArmIk {
   static constexpr int kHistory = 5;
 
   // Evaluates the joint rates at IK state `theta`, time offset tau [s] into the period, for an
-  // integration step h [s]; limits applied. Fills `d` (errors, eps, ...); only with `diagnose` is
-  // d.min_singular exact where no damping applies (it costs an eigen-decomposition).
+  // integration step h [s]; limits applied. Fills `d` (errors, eps, ...) and sets in `flags` what
+  // shaped the evaluation (the period's flags, whichever evaluation it is); only with `diagnose`
+  // is d.min_singular exact where no damping applies (it costs an eigen-decomposition).
   void rates(const JointVector& theta, Scalar tau, Scalar h, const Input& in, JointVector& rate,
-             Diagnostics& d, bool diagnose) noexcept;
+             Diagnostics& d, StepFlags& flags, bool diagnose) noexcept;
   void secondary(const JointVector& theta, const Input& in, JointVector& u) noexcept;
-  void law(const JointVector& u, JointVector& rate, Diagnostics& d, bool diagnose) noexcept;
+  void law(const JointVector& u, JointVector& rate, Diagnostics& d, StepFlags& flags,
+           bool diagnose) noexcept;
   void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
   bool input_valid(const Input& in) const;
+  // Largest |R^T R - I| coefficient accepted in a reference rotation: 1e-6, or a thousand
+  // rounding units of a Scalar coarser than double (a float rotation integrated period by
+  // period drifts past 1e-6 within 15 periods).
+  static Scalar rotation_tolerance() {
+    return std::max(Scalar(1e-6), Scalar(1000) * Eigen::NumTraits<Scalar>::epsilon());
+  }
+  void stop();
   StepStatus reject(Output& out);
+  // Throws ParameterError naming the first joint of q (both arms) that is not finite or outside
+  // its limits: "<caller>: joint '<name>' <what> <value> ...".
+  void require_within_limits(const JointVector& q, const char* caller, const char* what) const;
   Scalar activation(Scalar e) const;
   // Arm k's columns J1k of its task Jacobian, and arm k's part of a joint vector: compile-time
   // sized when NA is, so that the small products stay out of Eigen's general GEMM.
@@ -248,7 +260,10 @@ class DualArmIk {
   std::vector<int> continuous_;  // indices of the continuous joints in a joint vector
 
   // State.
-  JointVector theta_, theta_c_, theta_dot_c_;
+  // The shaper's state: theta_c - theta (at the end of the last period, so the command sent is
+  // theta_ + dev_c_) and theta_c'. Kept relative to theta, a command at rest on a held theta
+  // stays exactly on it in any precision (CommandShaper::advance_deviation).
+  JointVector theta_, dev_c_, theta_dot_c_;
   std::array<JointVector, kHistory> history_;  // f_n, f_{n-1}, ... for Adams-Bashforth-Moulton
   int history_size_ = 0;
 
@@ -303,7 +318,7 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
                                                            const DualArmTopology& topology,
                                                            const SolverParams& params)
     : kin_(model, topology),
-      params_((params.validate(), params)),
+      params_((params.template validate<Scalar>(), params)),
       shaper_(Scalar(params.shaper_damping), Scalar(params.shaper_frequency), Scalar(params.dt)) {
   nb_ = kin_.nb();
   na1_ = kin_.na(0);
@@ -375,7 +390,7 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
     stacked_.eig.compute(Matrix12::Identity(), Eigen::EigenvaluesOnly);
   }
   theta_ = JointVector::Zero(n_).cwiseMax(lower_).cwiseMin(upper_);
-  theta_c_ = theta_;
+  dev_c_.setZero(n_);
   theta_dot_c_.setZero(n_);
 }
 
@@ -389,16 +404,9 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reset(const ArmVector& q_l
   }
   JointVector q(n_);
   q << q_left, q_right;
-  for (int i = 0; i < n_; ++i) {
-    const std::string name = i < na1_ ? kin_.arm_names(0)[i] : kin_.arm_names(1)[i - na1_];
-    if (!std::isfinite(double(q[i])) || q[i] < lower_[i] || q[i] > upper_[i]) {
-      throw ParameterError("reset: joint '" + name + "' position " + std::to_string(double(q[i])) +
-                           " is not finite or outside [" + std::to_string(double(lower_[i])) +
-                           ", " + std::to_string(double(upper_[i])) + "]");
-    }
-  }
+  require_within_limits(q, "reset", "position");
   theta_ = q;
-  theta_c_ = q;
+  dev_c_.setZero();
   theta_dot_c_.setZero();
   history_size_ = 0;
   eps_prev_ = 0;
@@ -406,10 +414,26 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reset(const ArmVector& q_l
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::set_posture(const JointVector& posture) {
-  if (posture.size() != n_ || !posture.allFinite()) {
-    throw ParameterError("set_posture: expected " + std::to_string(n_) + " finite values");
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::require_within_limits(
+    const JointVector& q, const char* caller, const char* what) const {
+  for (int i = 0; i < n_; ++i) {
+    if (!std::isfinite(double(q[i])) || q[i] < lower_[i] || q[i] > upper_[i]) {
+      const std::string name = i < na1_ ? kin_.arm_names(0)[i] : kin_.arm_names(1)[i - na1_];
+      throw ParameterError(std::string(caller) + ": joint '" + name + "' " + what + " " +
+                           std::to_string(double(q[i])) + " is not finite or outside [" +
+                           std::to_string(double(lower_[i])) + ", " +
+                           std::to_string(double(upper_[i])) + "]");
+    }
   }
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::set_posture(const JointVector& posture) {
+  if (posture.size() != n_) {
+    throw ParameterError("set_posture: expected " + std::to_string(n_) + " joint positions, got " +
+                         std::to_string(posture.size()));
+  }
+  require_within_limits(posture, "set_posture", "target");
   posture_ = posture;
 }
 
@@ -417,7 +441,7 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 typename DualArmIk<NB, NA, kMethod, Orientation, Scalar>::Output
 DualArmIk<NB, NA, kMethod, Orientation, Scalar>::make_output() const {
   Output out;
-  out.command_position = theta_c_;
+  out.command_position = theta_ + dev_c_;
   out.command_velocity = theta_dot_c_;
   out.ik_position = theta_;
   out.ik_velocity.setZero(n_);
@@ -447,7 +471,7 @@ bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& i
       return false;
     }
     const Matrix3 RtR = r.rotation.transpose() * r.rotation;
-    if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > Scalar(1e-6)) return false;
+    if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > rotation_tolerance()) return false;
     if (r.rotation.determinant() < Scalar(0)) return false;
   }
   if (in.secondary && (in.secondary->size() != n_ || !bounded(*in.secondary))) {
@@ -457,15 +481,20 @@ bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& i
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reject(Output& out) {
-  out.diagnostics = Diagnostics{};
-  out.diagnostics.flags.bad_input = true;
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::stop() {
   // A held, real stop: the shaper's state says what was sent (theta_c' = 0), and the multistep
   // history restarts, as its slopes were taken one period earlier than it assumes.
   theta_dot_c_.setZero();
   history_size_ = 0;
   eps_prev_ = 0;
-  out.command_position = theta_c_;
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reject(Output& out) {
+  out.diagnostics = Diagnostics{};
+  out.diagnostics.flags.bad_input = true;
+  stop();
+  out.command_position = theta_ + dev_c_;
   out.command_velocity.setZero(n_);
   out.ik_position = theta_;
   out.ik_velocity.setZero(n_);
@@ -477,13 +506,14 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 Scalar DualArmIk<NB, NA, kMethod, Orientation, Scalar>::activation(Scalar e) const {
   if (params_.activation == Activation::Linear) return e;
   using std::abs;
-  using std::exp;
   using std::pow;
   const Scalar p = Scalar(params_.power_sigmoid_exponent);
   if (abs(e) >= Scalar(1)) return (e < 0 ? Scalar(-1) : Scalar(1)) * pow(abs(e), p);
+  // (1 + e^-x) / (1 - e^-x) (1 - e^-xe) / (1 + e^-xe), as tanh(x e / 2) / tanh(x / 2): the
+  // exponential form is 0 / 0 for a small slope x and inf / inf for a large one.
+  using std::tanh;
   const Scalar x = Scalar(params_.power_sigmoid_slope);
-  return (Scalar(1) + exp(-x)) / (Scalar(1) - exp(-x)) * (Scalar(1) - exp(-x * e)) /
-         (Scalar(1) + exp(-x * e));
+  return tanh(Scalar(0.5) * x * e) / tanh(Scalar(0.5) * x);
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
@@ -555,7 +585,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::secondary(const JointVecto
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, JointVector& rate,
-                                                          Diagnostics& d, bool diagnose) noexcept {
+                                                          Diagnostics& d, StepFlags& flags,
+                                                          bool diagnose) noexcept {
   const Scalar k = gain_;
   const auto J11 = arm_jacobian(0);
   const auto J12 = arm_jacobian(1);
@@ -593,7 +624,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
     }
     d.min_singular = solve.min_singular;
     d.damping = solve.damping;
-    d.flags.damped = d.flags.damped || solve.damping > Scalar(0);
+    flags.damped = flags.damped || solve.damping > Scalar(0);
   } else {
     // Stacked 12-row system blkdiag(J11, J12) thd = [a1 + k Phi(E1); a2 + k Phi(E2)].
     Eigen::Matrix<Scalar, 12, 1> rhs;
@@ -653,7 +684,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::law(const JointVector& u, 
       rate.noalias() += S.transpose() * stacked_.ldlt.solve(rhs);
     }
     d.damping = mu2;
-    d.flags.damped = d.flags.damped || mu2 > Scalar(0);
+    // The flag says the solve neared rank loss: a constant damping is part of the law itself.
+    flags.damped = flags.damped || (mu2 > Scalar(0) && params_.dls_mode == DampingMode::Adaptive);
   }
 }
 
@@ -696,6 +728,7 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& theta, Scalar tau,
                                                             Scalar h, const Input& in,
                                                             JointVector& rate, Diagnostics& d,
+                                                            StepFlags& flags,
                                                             bool diagnose) noexcept {
   qb_ = in.torso_position + tau * in.torso_velocity;
   q1_ = theta.head(na1_);
@@ -714,7 +747,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
     J_[k] = tip_[k].jacobian;
     Vector3 rate_o = Vector3::Zero();
     const bool ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]) &&
-                    Orientation::template reference_rate<Scalar>(R_ref, r.angular_velocity, rate_o);
+                    Orientation::template reference_rate<Scalar>(R_ref, tip_[k].rotation,
+                                                                 r.angular_velocity, rate_o);
     if (!ok) {
       // Orientation rows unusable at the Euler singularity: track position only, say so.
       singular_ = true;
@@ -733,14 +767,14 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
                   weighted_norm<Scalar>(d.e12, mp, ma));
   d.lambda = softmax_weights<Scalar>(d.eps, Scalar(params_.gamma));  // eq. (10)
   d.cost = cost_vector<Scalar>(d.lambda, d.eps);                     // eq. (9)
-  d.flags.orientation_singular = d.flags.orientation_singular || singular_;
+  flags.orientation_singular = flags.orientation_singular || singular_;
   secondary(theta, in, u_);
-  law(u_, rate, d, diagnose);
+  law(u_, rate, d, flags, diagnose);
   if (!detail::all_finite(rate)) {
     rate.setZero();
-    d.flags.numerical_failure = true;
+    flags.numerical_failure = true;
   }
-  apply_limits(theta, h, rate, d.flags);
+  apply_limits(theta, h, rate, flags);
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
@@ -750,7 +784,9 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   d = Diagnostics{};
   if (out.command_position.size() != n_ || out.command_velocity.size() != n_ ||
       out.ik_position.size() != n_ || out.ik_velocity.size() != n_) {
-    // An Output of the wrong size cannot be written without allocating.
+    // An Output of the wrong size cannot be written without allocating; the solver stops all
+    // the same, as for any rejected input.
+    stop();
     d.flags.bad_input = true;
     out.status = StepStatus::RejectedInput;
     return out.status;
@@ -762,7 +798,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   int m = params_.substeps;
   Scalar h = dt / Scalar(m);
   gain_ = gain_fixed_;
-  rates(theta_, Scalar(0), h, in, rate_, d, true);
+  rates(theta_, Scalar(0), h, in, rate_, d, d.flags, true);
   if (!detail::all_finite(d.eps) || !detail::all_finite(d.lambda)) {
     // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
     // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
@@ -802,16 +838,17 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     h = dt / Scalar(m);
     if (gain_adaptive_ != gain_fixed_) {
       gain_ = gain_adaptive_;  // matched_decay: the gain depends on h
-      rates(theta_, Scalar(0), h, in, rate_, d, true);
+      rates(theta_, Scalar(0), h, in, rate_, d, d.flags, true);
     } else {
       apply_limits(theta_, h, rate_, d.flags);
     }
   }
   d.substeps = m;
+  // Later evaluations keep the period's diagnostics (those of its start) but add their flags.
   Diagnostics scratch;
   for (int s = 0; s < m; ++s) {
     const Scalar tau = Scalar(s) * h;
-    if (s > 0) rates(theta_, tau, h, in, rate_, scratch, false);
+    if (s > 0) rates(theta_, tau, h, in, rate_, scratch, d.flags, false);
     if (params_.integrator == Integrator::Euler) {
       theta_ += h * rate_;
     } else {
@@ -839,7 +876,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
       f_star_ = theta_;  // predicted theta, reusing the buffer
       for (int j = 0; j < p; ++j) f_star_.noalias() += (h * kAb[p - 1][j]) * history_[j];
       f_star_ = f_star_.cwiseMax(lower_).cwiseMin(upper_);
-      rates(f_star_, tau + h, h, in, rate2_, scratch, false);
+      rates(f_star_, tau + h, h, in, rate2_, scratch, d.flags, false);
       const int q = std::min(p + 1, kHistory);
       theta_pred_ = theta_;
       theta_pred_.noalias() += (h * kAm[q - 1][0]) * rate2_;
@@ -852,38 +889,48 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     }
     theta_ = theta_.cwiseMax(lower_).cwiseMin(upper_);
   }
-  // What the later evaluations met counts for the period's status too.
-  d.flags.velocity_limited = d.flags.velocity_limited || scratch.flags.velocity_limited;
-  d.flags.position_limited = d.flags.position_limited || scratch.flags.position_limited;
-  d.flags.damped = d.flags.damped || scratch.flags.damped;
-  d.flags.orientation_singular = d.flags.orientation_singular || scratch.flags.orientation_singular;
-  d.flags.numerical_failure = d.flags.numerical_failure || scratch.flags.numerical_failure;
   // The shaper (eq. 36) follows the IK's theta, moving linearly over the period.
   out.ik_velocity = (theta_ - theta_start_) / dt;
   for (int i = 0; i < n_; ++i) {
-    shaper_.advance(theta_c_[i], theta_dot_c_[i], theta_start_[i], out.ik_velocity[i]);
-    // Commands obey the limits too: the shaper's zero can overshoot.
-    if (theta_c_[i] > upper_[i] || theta_c_[i] < lower_[i]) {
-      theta_c_[i] = std::min(std::max(theta_c_[i], lower_[i]), upper_[i]);
-      theta_dot_c_[i] = 0;
-      d.flags.position_limited = true;
-    }
-    if (std::abs(theta_dot_c_[i]) > vmax_[i]) {
-      theta_dot_c_[i] = theta_dot_c_[i] > 0 ? vmax_[i] : -vmax_[i];
+    const Scalar sent = theta_start_[i] + dev_c_[i];  // the command of the last period
+    Scalar dev = dev_c_[i], vdev = theta_dot_c_[i] - out.ik_velocity[i];
+    shaper_.advance_deviation(dev, vdev);
+    Scalar position = theta_[i] + dev, velocity = out.ik_velocity[i] + vdev;
+    bool clamped = false;
+    // Commands obey the limits too: the shaper's zero can overshoot, and inside a period its
+    // speed can pass theta_c' at the period's end, so the position stream is held to the speed
+    // limit as well (a drive following positions sees (theta_c - sent) / dt).
+    const Scalar move = position - sent, max_move = vmax_[i] * dt;
+    if (std::abs(move) > max_move) {
+      position = sent + (move > 0 ? max_move : -max_move);
+      clamped = true;
       d.flags.velocity_limited = true;
     }
+    if (position > upper_[i] || position < lower_[i]) {
+      position = std::min(std::max(position, lower_[i]), upper_[i]);
+      velocity = 0;
+      clamped = true;
+      d.flags.position_limited = true;
+    }
+    if (std::abs(velocity) > vmax_[i]) {
+      velocity = velocity > 0 ? vmax_[i] : -vmax_[i];
+      d.flags.velocity_limited = true;
+    }
+    dev_c_[i] = clamped ? position - theta_[i] : dev;
+    theta_dot_c_[i] = velocity;
+    out.command_position[i] = position;
   }
-  if (!detail::all_finite(theta_c_) || !detail::all_finite(theta_dot_c_) ||
+  if (!detail::all_finite(out.command_position) || !detail::all_finite(theta_dot_c_) ||
       !detail::all_finite(theta_)) {
     // Cannot happen with finite inputs; kept so that no NaN ever leaves the solver.
     if (!detail::all_finite(theta_)) theta_ = theta_start_;
-    if (!detail::all_finite(theta_c_)) theta_c_ = theta_;
+    if (!detail::all_finite(dev_c_)) dev_c_.setZero();
     theta_dot_c_.setZero();
     out.ik_velocity.setZero();
+    out.command_position = theta_ + dev_c_;
     d.flags.numerical_failure = true;
   }
   out.ik_position = theta_;
-  out.command_position = theta_c_;
   out.command_velocity = theta_dot_c_;
   const bool degraded = d.flags.orientation_singular || d.flags.numerical_failure ||
                         (d.flags.damped && d.eps.maxCoeff() > Scalar(params_.degraded_error));
@@ -907,11 +954,30 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
     result.message = "solve_static: wrong size or non-finite torso or arm positions";
     return result;
   }
+  // Options a NaN or a negative count would turn into a false success or a misleading message.
+  const auto bad_option = [&](const char* name, double value) {
+    result.message = std::string("solve_static: options.") + name + " = " + std::to_string(value) +
+                     " is invalid (tolerance and damping: finite, >= 0; max_step: finite, > 0; "
+                     "max_iterations: >= 0)";
+    return result;
+  };
+  if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance)) {
+    return bad_option("tolerance", options.tolerance);
+  }
+  if (options.max_iterations < 0) return bad_option("max_iterations", options.max_iterations);
+  if (!(options.damping >= 0) || !std::isfinite(options.damping)) {
+    return bad_option("damping", options.damping);
+  }
+  if (!(options.max_step > 0) || !std::isfinite(options.max_step)) {
+    return bad_option("max_step", options.max_step);
+  }
   Input in = make_input();
   in.torso_position = qb;
   in.reference = {left, right};
   if (!input_valid(in)) {
-    result.message = "solve_static: non-finite or non-orthonormal reference";
+    result.message =
+        "solve_static: a reference or the torso position is non-finite, above "
+        "SolverParams::input_limit, or (rotation) not orthonormal";
     return result;
   }
   Tip tl = kin_.make_tip(0), tr = kin_.make_tip(1);

@@ -11,17 +11,19 @@ namespace detail {
 /// std::cos are used.
 constexpr double kSinCosRange = 1e5;
 
-/// sin(x) and cos(x) for |x| <= kSinCosRange, within 2 ulp of the correctly rounded values (tested
-/// against libm). Reduction x = k pi/2 + r with pi/2 split into 33 + 33 + 53 bits, so that k p1
-/// and k p2 are exact for |k| < 2^20; polynomials on |r| <= pi/4. No branches, so that loops over
-/// it can be vectorized.
+/// sin(x) and cos(x) for |x| <= kSinCosRange: within 2 ulp of the long-double values for
+/// |x| <= 100 and 2.5 ulp up to kSinCosRange, as the reduction's rounding grows with k (tests
+/// Trig.*). The three-part reduction relies on the evaluation order that IEEE arithmetic keeps:
+/// under -ffast-math a compiler may reassociate it (errors of about 1e-14 at |x| = 100). Reduction
+/// x = k pi/2 + r with pi/2 split into 33 + 33 + 53 bits, so that k p1 and k p2 are exact for |k| <
+/// 2^20; polynomials on |r| <= pi/4. No branches, so that loops over it can be vectorized.
 inline void sincos_reduced(double x, double& s, double& c) {
   constexpr double kTwoOverPi = 0.6366197723675814;
   constexpr double kP1 = 1.5707963267341256;     // pi/2 to 33 bits
   constexpr double kP2 = 6.077100506303966e-11;  // the next 33 bits
   constexpr double kP3 = 2.0222662487959506e-21;
   const double t = x * kTwoOverPi;
-  // Nearest integer by truncation, which survives -ffast-math (a magic-number rounding does not).
+  // Nearest integer by truncation, which -ffast-math keeps (a magic-number rounding it removes).
   const int k = static_cast<int>(t + (t >= 0 ? 0.5 : -0.5));
   const double kd = double(k);
   const double r = ((x - kd * kP1) - kd * kP2) - kd * kP3;
