@@ -1,6 +1,8 @@
 #include "eacik/model.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "eacik/errors.hpp"
 
@@ -29,9 +31,40 @@ Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
       joints_(std::move(joints)),
       links_(std::move(links)),
       fixed_joints_(std::move(fixed_joints)) {
+  // The loader builds valid models; a model assembled by hand gets the same guarantees, as the
+  // kinematics index joints and links by these fields without further checks.
   for (int i = 0; i < num_joints(); ++i) {
-    if (joints_[i].parent >= i) {
-      throw ModelError("model: joint '" + joints_[i].name + "' is listed before its parent joint");
+    const Joint& j = joints_[i];
+    const std::string who = "model: joint '" + j.name + "'";
+    if (j.parent >= i) throw ModelError(who + " is listed before its parent joint");
+    if (j.parent < -1)
+      throw ModelError(who + " has the invalid parent index " + std::to_string(j.parent));
+    if (!j.axis.allFinite() || std::abs(j.axis.norm() - 1.0) > 1e-9) {
+      throw ModelError(who + " has an axis that is not a unit vector");
+    }
+    if (!j.placement.rotation.allFinite() || !j.placement.translation.allFinite()) {
+      throw ModelError(who + " has a non-finite placement");
+    }
+    if (std::isnan(j.lower) || std::isnan(j.upper) || j.lower > j.upper) {
+      throw ModelError(who + " has an invalid range [" + std::to_string(j.lower) + ", " +
+                       std::to_string(j.upper) + "]");
+    }
+    if (!(j.velocity_limit > 0.0)) {
+      throw ModelError(who + " has a non-positive velocity limit " +
+                       std::to_string(j.velocity_limit));
+    }
+  }
+  if (find_link(root_link_) < 0) {
+    throw ModelError("model: the root link '" + root_link_ + "' is not among its links");
+  }
+  for (const Link& l : links_) {
+    const std::string who = "model: link '" + l.name + "'";
+    if (l.joint < -1 || l.joint >= num_joints()) {
+      throw ModelError(who + " names the invalid joint index " + std::to_string(l.joint));
+    }
+    if (l.name == root_link_ ? !l.parent_link.empty() : find_link(l.parent_link) < 0) {
+      throw ModelError(who + " has the parent link '" + l.parent_link +
+                       "', which is not among the links (only the root link has none)");
     }
   }
 }

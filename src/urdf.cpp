@@ -70,6 +70,11 @@ void check_joint(const urdf::Joint& j) {
     throw ModelError(who + " has link " + quoted(j.child_link_name) + " as both parent and child");
   }
   if (j.type == urdf::Joint::FIXED) return;
+  if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS &&
+      j.type != urdf::Joint::PRISMATIC && j.type != urdf::Joint::FLOATING &&
+      j.type != urdf::Joint::PLANAR) {
+    throw ModelError(who + " has an unknown type");
+  }
   if (j.limits && !(j.limits->velocity > 0.0)) {
     throw ModelError(who + " has a non-positive velocity limit " + number(j.limits->velocity));
   }

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <urdf_parser/urdf_parser.h>
+
+#include "eacik/urdf_interface.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -211,6 +214,53 @@ TEST(Urdf, RejectsAnAxisShorterThanItsFloor) {
   // Too short to carry a direction: refused, and the message says what length is needed.
   expect_rejected(robot(kTwoLinks + revolute("short", "a", "b", "1e-10 0 0")),
                   {"'short'", "length 1e-9"});
+}
+
+// A urdf::ModelInterface built or edited in code can hold a joint of no known type; it is named
+// as such (it read "has no <limit> element").
+TEST(Urdf, UnknownJointTypeOfAParsedModelIsNamed) {
+  const auto parsed = urdf::parseURDF(robot(kTwoLinks + revolute("odd", "a", "b")));
+  ASSERT_TRUE(parsed);
+  parsed->joints_.at("odd")->type = urdf::Joint::UNKNOWN;
+  parsed->joints_.at("odd")->limits.reset();
+  try {
+    (void)eacik::model_from_urdf(*parsed);
+    ADD_FAILURE() << "expected ModelError";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("'odd' has an unknown type"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The public Model constructor checks what the kinematics rely on, for models assembled in code.
+TEST(Model, HandAssembledModelsAreChecked) {
+  const Model m =
+      eacik::load_urdf_string(robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>" +
+                                    revolute("ab", "a", "b") + revolute("bc", "b", "c")));
+  const auto rebuilt = [&](auto change) {
+    std::vector<eacik::Joint> joints = m.joints();
+    std::vector<eacik::Link> links = m.links();
+    std::string root = m.root_link();
+    change(joints, links, root);
+    return Model(m.name(), root, joints, links);
+  };
+  EXPECT_NO_THROW(rebuilt([](auto&, auto&, auto&) {}));
+  const auto expect_refused = [&](auto change, const std::string& needle) {
+    try {
+      (void)rebuilt(change);
+      ADD_FAILURE() << "expected ModelError naming " << needle;
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_refused([](auto&, auto& l, auto&) { l[1].joint = 7; }, "invalid joint index 7");
+  expect_refused([](auto& j, auto&, auto&) { j[1].axis = Eigen::Vector3d(0, 0, 2); },
+                 "'bc' has an axis that is not a unit vector");
+  expect_refused([](auto& j, auto&, auto&) { j[0].parent = -3; }, "invalid parent index -3");
+  expect_refused([](auto& j, auto&, auto&) { j[1].velocity_limit = 0; }, "'bc' has a non-positive");
+  expect_refused([](auto& j, auto&, auto&) { j[0].lower = 2; }, "'ab' has an invalid range");
+  expect_refused([](auto&, auto& l, auto&) { l[2].parent_link = "ghost"; }, "'ghost'");
+  expect_refused([](auto&, auto&, auto& root) { root = "nowhere"; }, "'nowhere'");
 }
 
 TEST(Urdf, RejectsRevoluteWithoutLimits) {

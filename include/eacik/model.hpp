@@ -90,6 +90,8 @@ class Model {
  public:
   Model() = default;
   /// Assemble a model; joints and links must be depth-first with parents first (the loader's job).
+  /// Throws ModelError naming the joint or link whose indices, axis, placement, range or velocity
+  /// limit is invalid.
   Model(std::string name, std::string root_link, std::vector<Joint> joints, std::vector<Link> links,
         std::vector<std::string> fixed_joints = {});
 
