@@ -444,9 +444,10 @@ TEST(Shaper, FloatCommandsRestExactlyOnAHeldInput) {
 
 // ---- Parameters -----------------------------------------------------------------------------
 
+template <typename Scalar = double>
 void expect_invalid(const eacik::SolverParams& p, const std::string& needle) {
   try {
-    p.validate();
+    p.validate<Scalar>();
     ADD_FAILURE() << "expected ParameterError naming " << needle;
   } catch (const eacik::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
@@ -540,6 +541,34 @@ TEST(Params, GainBeyondTheIntegratorsStabilityIsRefused) {
   expect_invalid(e, "stability bound 2");
   e.matched_decay = true;  // every step decays by e^(-k h), whatever k h
   EXPECT_NO_THROW(e.validate());
+}
+
+// A step whose decay is lost to rounding stalls or freezes the joints with every period reported
+// Ok (a float solver at dt = 1e-9 moved no joint in 10 000 periods): refused, per scalar type.
+TEST(Params, StepsBelowTheScalarsResolutionAreRefused) {
+  eacik::SolverParams p = eacik::SolverParams::recommended();  // k = 150, max_substeps = 10
+  ASSERT_EQ(p.gain, 150.0);
+  ASSERT_EQ(p.max_substeps, 10);
+  EXPECT_NO_THROW(p.validate<float>());
+  p.dt = 1e-7;  // k dt / 10 = 1.5e-6: 6.8e9 rounding units of double, 13 of float
+  EXPECT_NO_THROW(p.validate<double>());
+  expect_invalid<float>(p, "dt = 1e-07");
+  expect_invalid<float>(p, "gain * dt / max_substeps = 1.5e-06");
+  p.dt = 1e-15;  // 1.5e-14: 68 rounding units of double
+  expect_invalid<double>(p, "1000 rounding units");
+  // k dt / 10 = 1.5e-4 passes in float; the shaper's slowest pole, 30 / (2 + sqrt 3) = 8.04
+  // rad/s, decays by 8.04e-5 per period: 675 rounding units of float.
+  p.dt = 1e-5;
+  EXPECT_NO_THROW(p.validate<double>());
+  expect_invalid<float>(p, "shaper's slowest decay per period (8.038 rad/s");
+  p.shaper_frequency = 60;  // 16.1 rad/s * 1e-5
+  EXPECT_NO_THROW(p.validate<float>());
+  // An underdamped shaper decays at xi w.
+  p.dt = 1e-3;
+  p.shaper_damping = 1e-3;
+  p.shaper_frequency = 30;  // 0.03 rad/s * 1e-3 = 3e-5
+  EXPECT_NO_THROW(p.validate<double>());
+  expect_invalid<float>(p, "(0.03 rad/s");
 }
 
 // Parameters are validated in double; a float solver must also be able to hold them.

@@ -495,22 +495,26 @@ TEST(SolverPosture, TargetsOutsideTheLimitsAreRefusedByName) {
 // The posture objective on a continuous joint pulls toward the nearest turn of its target: a
 // start four turns away tracks exactly as the start itself does, instead of being pulled back
 // through four turns in the null space.
-TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
+// The paper's model with the left shoulder yaw (left arm joint 1) made continuous.
+eacik::Model continuous_shoulder_model() {
   std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
   std::stringstream text;
   text << file.rdbuf();
   std::string urdf = text.str();
   const std::string revolute = "<joint name=\"left_shoulder_yaw\" type=\"revolute\">";
-  ASSERT_NE(urdf.find(revolute), std::string::npos);
+  EXPECT_NE(urdf.find(revolute), std::string::npos);
   urdf.replace(urdf.find(revolute), revolute.size(),
                "<joint name=\"left_shoulder_yaw\" type=\"continuous\">");
-  const eacik::Model model = eacik::load_urdf_string(urdf);
-  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
-  const eacik::PaperEacIk ik0(model, topo, SolverParams::recommended());
-  ASSERT_FALSE(std::isfinite(ik0.upper_limit()[1]));  // the joint is continuous now
+  return eacik::load_urdf_string(urdf);
+}
+
+// The Section 4 references at t = 0, held, and the static solution for them from the comfort
+// posture into q1, q2; false if it did not converge.
+bool held_section4_start(const eacik::PaperEacIk& ik, eacik::PaperEacIk::Input& in,
+                         eacik::PaperEacIk::ArmVector& q1, eacik::PaperEacIk::ArmVector& q2) {
   Eigen::Vector3d qb, qbd;
   eacik::paper::torso(0.0, qb, qbd);
-  eacik::PaperEacIk::Input in = ik0.make_input();
+  in = ik.make_input();
   in.torso_position = qb;
   for (int k = 0; k < 2; ++k) {
     in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
@@ -518,8 +522,19 @@ TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
     in.reference[k].angular_velocity.setZero();
   }
   const eacik::PaperEacIk::JointVector posture = eacik::paper::comfort_posture();
-  eacik::PaperEacIk::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
-  ASSERT_TRUE(ik0.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
+  q1 = posture.head<8>();
+  q2 = posture.tail<8>();
+  return ik.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged;
+}
+
+TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
+  const eacik::Model model = continuous_shoulder_model();
+  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  const eacik::PaperEacIk ik0(model, topo, SolverParams::recommended());
+  ASSERT_FALSE(std::isfinite(ik0.upper_limit()[1]));  // the joint is continuous now
+  eacik::PaperEacIk::Input in;
+  eacik::PaperEacIk::ArmVector q1, q2;
+  ASSERT_TRUE(held_section4_start(ik0, in, q1, q2));
   const double turns = 4 * M_PI;
   std::array<eacik::PaperEacIk::JointVector, 2> final;
   for (int run = 0; run < 2; ++run) {
@@ -537,6 +552,41 @@ TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
             << " rad toward its posture target, runs four turns apart differ by "
             << (final[1] - final[0]).cwiseAbs().maxCoeff() << " rad\n";
   EXPECT_MAT_NEAR(final[1], final[0], 1e-9);
+}
+
+// A continuous joint is never wrapped, so after many turns ulp(theta) is no longer small against
+// a step of v_max h: the rounded sum theta + h rate moved such a joint up to 1.7 % beyond its
+// speed limit (double at 1e11 rad; float at 5e3 rad went 1.63x). Steps and commands stay within
+// the limit (up to speed_slack(), 1 + 1.5e-8), however far the joint has turned.
+TEST(SolverLimits, FarTurnedContinuousJointKeepsTheSpeedLimit) {
+  const eacik::Model model = continuous_shoulder_model();
+  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  const SolverParams params = SolverParams::recommended();  // sub-steps of 1e-4 s
+  eacik::PaperEacIk ik(model, topo, params);
+  eacik::PaperEacIk::Input in;
+  eacik::PaperEacIk::ArmVector q1, q2;
+  ASSERT_TRUE(held_section4_start(ik, in, q1, q2));
+  // 1.6e10 turns on, and 0.6 rad off the solution: the joint runs at its speed limit, and
+  // ulp(theta) = 1.5e-5 rad is 1/20 of a sub-step of 3e-4 rad.
+  q1[1] += 2 * M_PI * std::round(1e11 / (2 * M_PI)) + 0.6;
+  ik.reset(q1, q2);
+  auto out = ik.make_output();
+  const double vmax = ik.speed_limit()[1], dt = params.dt;
+  double sent = q1[1], max_ik = 0, max_command = 0;
+  for (int i = 0; i < 300; ++i) {
+    ik.step(in, out);
+    max_ik = std::max(max_ik, std::abs(out.ik_velocity[1]) / vmax);
+    max_command = std::max(max_command, std::abs(out.command_position[1] - sent) / dt / vmax);
+    max_command = std::max(max_command, std::abs(out.command_velocity[1]) / vmax);
+    sent = out.command_position[1];
+  }
+  const double moved = std::abs(ik.position()[1] - q1[1]);
+  std::cout << "[ figures  ] joint at 1e11 rad: max |ik_velocity| / v_max = " << max_ik
+            << ", max command speed / v_max = " << max_command << ", moved " << moved << " rad\n";
+  EXPECT_LE(max_ik, 1 + 2e-8);  // 1.017 before
+  EXPECT_LE(max_command, 1 + 2e-8);
+  EXPECT_GT(max_ik, 0.99);  // it did run at the limit
+  EXPECT_GT(moved, 0.5);
 }
 
 }  // namespace

@@ -114,6 +114,7 @@ Eigen::Matrix<Scalar, 3, 3> rpy_rate_matrix(const Eigen::Matrix<Scalar, 3, 1>& r
 /// base frame, geometric angular rows, reference angular velocity w_ref [rad/s].
 struct RotationVector {
   static constexpr const char* kName = "rotation_vector";  ///< for logs and CSV files
+  static constexpr bool kGeometricRows = true;             ///< task Jacobian = geometric Jacobian
 
   /// Orientation error e_o = log(R_ref R^T) [rad], base frame.
   template <typename Scalar>
@@ -140,6 +141,7 @@ struct RotationVector {
 /// analytic Jacobian blkdiag(I3, T(phi)^-1) J_geo. Singular at pitch = +-pi/2.
 struct EulerZYX {
   static constexpr const char* kName = "euler_zyx";  ///< for logs and CSV files
+  static constexpr bool kGeometricRows = false;      ///< task Jacobian = blkdiag(I, T^-1) J_geo
   static constexpr double kSingularCosPitch = 1e-6;  ///< |cos(pitch)| below this is singular
 
   /// Orientation error wrap(phi_ref - phi(R)) [rad], phi_ref the angles of R_ref nearer phi(R):

@@ -194,6 +194,37 @@ struct SolverParams {
           "max_substeps", max_substeps,
           "must equal substeps with AdamsBashforthMoulton (a multistep method needs a fixed step)");
     }
+    // Resolution: the errors' decay in one (sub-)step, about k h, and the shaper's slowest decay
+    // in one period, w_slow dt, must exceed Scalar's rounding by far. Else the joints stall at an
+    // error of about eps |theta| / (2 k h), or freeze, with every period reported Ok. 1000
+    // rounding units leave double any real loop (k dt / max_substeps >= 2.2e-13); float needs
+    // k dt / max_substeps >= 1.2e-4 and w_slow dt >= 1.2e-4.
+    const double resolution = 1e3 * double(std::numeric_limits<Scalar>::epsilon());
+    if (const double kh = gain * dt / max_substeps; !(kh >= resolution)) {
+      std::ostringstream why;
+      why.precision(4);
+      why << "with gain = " << gain << " and max_substeps = " << max_substeps
+          << ", gain * dt / max_substeps = " << kh << " is below " << resolution
+          << " (1000 rounding units of the solver's scalar type): each step's decay of the "
+             "errors would be lost to rounding; use a longer dt or fewer max_substeps";
+      fail("dt", dt, why.str().c_str());
+    }
+    // Slowest pole of eq. 31: w (xi - sqrt(xi^2 - 1)) when overdamped (written without the
+    // cancellation), xi w otherwise.
+    const double slow =
+        shaper_damping >= 1.0
+            ? shaper_frequency / (shaper_damping + std::sqrt(shaper_damping * shaper_damping - 1.0))
+            : shaper_damping * shaper_frequency;
+    if (!(slow * dt >= resolution)) {
+      std::ostringstream why;
+      why.precision(4);
+      why << "with shaper_frequency = " << shaper_frequency
+          << " and shaper_damping = " << shaper_damping << ", the shaper's slowest decay per "
+          << "period (" << slow << " rad/s * dt = " << slow * dt << ") is below " << resolution
+          << " (1000 rounding units of the solver's scalar type); use a longer dt or a faster "
+             "shaper";
+      fail("dt", dt, why.str().c_str());
+    }
     threshold("substep_error", substep_error);
     non_negative("substep_singular", substep_singular);
     non_negative("substep_singular_step", substep_singular_step);

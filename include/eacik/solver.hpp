@@ -202,6 +202,11 @@ class DualArmIk {
   void law(const JointVector& u, JointVector& rate, Diagnostics& d, StepFlags& flags,
            bool diagnose) noexcept;
   void apply_limits(const JointVector& theta, Scalar h, JointVector& rate, StepFlags& f) const;
+  // theta_ += h rate for |rate| <= v_max, each joint's step held to v_max h speed_slack() after
+  // rounding.
+  void integrate(Scalar h, const JointVector& rate);
+  // 1 + sqrt(eps): the rounding a step to the speed limit may carry (1 + 1.5e-8 in double).
+  static Scalar speed_slack() { return Scalar(1) + std::sqrt(Eigen::NumTraits<Scalar>::epsilon()); }
   bool input_valid(const Input& in) const;
   // Largest |R^T R - I| coefficient accepted in a reference rotation: 1e-6, or a thousand
   // rounding units of a Scalar coarser than double (a float rotation integrated period by
@@ -219,10 +224,16 @@ class DualArmIk {
   // sized when NA is, so that the small products stay out of Eigen's general GEMM.
   auto arm_jacobian(int k) const {
     if constexpr (NA == Eigen::Dynamic) {
-      return J_[k].rightCols(k == 0 ? na1_ : na2_);
+      return task_jacobian(k).rightCols(k == 0 ? na1_ : na2_);
     } else {
-      return J_[k].template rightCols<NA>();
+      return task_jacobian(k).template rightCols<NA>();
     }
+  }
+  // Arm k's task Jacobian: the kinematics' own when the convention uses the geometric rows as
+  // they are (no copy), else J_[k].
+  const TaskJacobian& task_jacobian(int k) const {
+    if constexpr (!Orientation::kGeometricRows) return J_[k];
+    return own_jacobian_[k] ? J_[k] : tip_[k].jacobian;
   }
   template <typename Vec>
   static auto arm_part(Vec& v, int k, int na1, int na2) {
@@ -270,14 +281,15 @@ class DualArmIk {
   // Workspace (sized at construction).
   std::array<Tip, 2> tip_;
   std::array<TaskJacobian, 2> J_;  // task Jacobians in the orientation convention
-  std::array<Vector6, 2> E_, a_;   // errors and a_k = Ykr' - J2k thb'
+  std::array<bool, 2> own_jacobian_{{!Orientation::kGeometricRows, !Orientation::kGeometricRows}};
+  std::array<Vector6, 2> E_, a_;  // errors and a_k = Ykr' - J2k thb'
   // (J1k J1k^T + lambda^2 I)^-1, from a Cholesky factor (SPD for lambda > 0), or from an LDLT
   // when lambda = 0 and J1k loses rank.
   std::array<Matrix6, 2> arm_inverse_;
   std::array<Vector6, 2> arm_rhs_;
   TorsoVector qb_, qb_rate_;
   ArmVector q1_, q2_;
-  JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_, correction_;
+  JointVector u_, z_, rate_, rate2_, theta_pred_, f_star_, theta_start_, theta_sub_, correction_;
   ReducedMatrix N_;
   Eigen::Matrix<Scalar, kJoints, 3> B_;  // P N^T of the task-weighted right inverse
   // The 12-row stacked system, only in the baselines (it is costly to compile and to hold).
@@ -377,8 +389,8 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::DualArmIk(const Model& model,
   qb_rate_.setZero(nb_);
   q1_.setZero(na1_);
   q2_.setZero(na2_);
-  for (JointVector* v :
-       {&u_, &z_, &rate_, &rate2_, &theta_pred_, &f_star_, &theta_start_, &correction_}) {
+  for (JointVector* v : {&u_, &z_, &rate_, &rate2_, &theta_pred_, &f_star_, &theta_start_,
+                         &theta_sub_, &correction_}) {
     v->setZero(n_);
   }
   for (auto& h : history_) h.setZero(n_);
@@ -693,14 +705,13 @@ template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
 void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVector& theta,
                                                                    Scalar h, JointVector& rate,
                                                                    StepFlags& f) const {
-  // Per joint: no rate that would cross a position limit within this step. A test without
-  // divisions first (no limit is near in most periods), then the rates that would cross.
-  bool crossing = false;
-  for (int i = 0; i < n_; ++i) {
-    const Scalar step = h * rate[i];
-    crossing = crossing | (step > upper_[i] - theta[i]) | (step < lower_[i] - theta[i]);
-  }
-  if (crossing) {
+  // Per joint: no rate that would cross a position limit within this step. Vectorized tests
+  // first (no limit is near in most periods), then the joints concerned. For finite a and b,
+  // a > b exactly when a - b > 0; an infinite limit gives -inf there.
+  const Scalar crossing =
+      n_ == 0 ? Scalar(0)
+              : (h * rate - (upper_ - theta)).cwiseMax((lower_ - theta) - h * rate).maxCoeff();
+  if (crossing > Scalar(0)) {
     for (int i = 0; i < n_; ++i) {
       const Scalar hi = (upper_[i] - theta[i]) / h, lo = (lower_[i] - theta[i]) / h;
       if (rate[i] > hi) {
@@ -713,6 +724,7 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVe
     }
   }
   // Uniform scaling to the speed limits keeps the direction of the joint motion.
+  if (n_ == 0 || !((rate.cwiseAbs() - vmax_).maxCoeff() > Scalar(0))) return;
   Scalar scale = 1;
   for (int i = 0; i < n_; ++i) {
     const Scalar r = std::abs(rate[i]);
@@ -721,6 +733,24 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVe
   if (scale < Scalar(1)) {
     rate *= scale;
     f.velocity_limited = true;
+  }
+}
+
+template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
+void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::integrate(Scalar h, const JointVector& rate) {
+  theta_sub_ = theta_;
+  theta_ += h * rate;
+  // Where ulp(theta) is not small against v_max h (a continuous joint after many turns, above
+  // all in float), the rounded sum can move a joint up to half an ulp further than h rate: the
+  // next value back toward the start is then within v_max h (or the start itself: no motion).
+  // Excesses within speed_slack() are left alone, so that ordinary periods keep their bits.
+  const Scalar slack = speed_slack();
+  if (n_ > 0 && ((theta_ - theta_sub_).cwiseAbs() - (h * slack) * vmax_).maxCoeff() > Scalar(0)) {
+    for (int i = 0; i < n_; ++i) {
+      if (std::abs(theta_[i] - theta_sub_[i]) > (h * slack) * vmax_[i]) {
+        theta_[i] = std::nextafter(theta_[i], theta_sub_[i]);
+      }
+    }
   }
 }
 
@@ -744,21 +774,27 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::rates(const JointVector& t
         tau == Scalar(0) ? r.rotation
                          : Matrix3(so3_exp<Scalar>(Vector3(tau * r.angular_velocity)) * r.rotation);
     E_[k] = pose_error<Orientation, Scalar>(p_ref, R_ref, tip_[k].position, tip_[k].rotation);
-    J_[k] = tip_[k].jacobian;
     Vector3 rate_o = Vector3::Zero();
-    const bool ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]) &&
-                    Orientation::template reference_rate<Scalar>(R_ref, tip_[k].rotation,
-                                                                 r.angular_velocity, rate_o);
+    bool ok = true;
+    own_jacobian_[k] = !Orientation::kGeometricRows;
+    if constexpr (!Orientation::kGeometricRows) {
+      J_[k] = tip_[k].jacobian;
+      ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]);
+    }
+    ok = ok && Orientation::template reference_rate<Scalar>(R_ref, tip_[k].rotation,
+                                                            r.angular_velocity, rate_o);
     if (!ok) {
       // Orientation rows unusable at the Euler singularity: track position only, say so.
       singular_ = true;
+      if (!own_jacobian_[k]) J_[k] = tip_[k].jacobian;
+      own_jacobian_[k] = true;
       J_[k].template bottomRows<3>().setZero();
       E_[k].template tail<3>().setZero();
       rate_o.setZero();
     }
     a_[k].template head<3>() = r.linear_velocity;
     a_[k].template tail<3>() = rate_o;
-    a_[k].noalias() -= J_[k].leftCols(nb_) * in.torso_velocity;
+    a_[k].noalias() -= task_jacobian(k).leftCols(nb_) * in.torso_velocity;
   }
   d.e1 = E_[0];
   d.e2 = E_[1];
@@ -850,7 +886,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     const Scalar tau = Scalar(s) * h;
     if (s > 0) rates(theta_, tau, h, in, rate_, scratch, d.flags, false);
     if (params_.integrator == Integrator::Euler) {
-      theta_ += h * rate_;
+      integrate(h, rate_);
     } else {
       // PECE: Adams-Bashforth predictor, fresh evaluation, Adams-Moulton corrector (orders up
       // to 5, lower while the history fills).
@@ -885,7 +921,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
       // inside the speed limits (uniformly) and the result inside the position limits.
       rate_ = (theta_pred_ - theta_) / h;
       apply_limits(theta_, h, rate_, d.flags);
-      theta_ += h * rate_;
+      integrate(h, rate_);
     }
     theta_ = theta_.cwiseMax(lower_).cwiseMin(upper_);
   }
@@ -903,6 +939,10 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     const Scalar move = position - sent, max_move = vmax_[i] * dt;
     if (std::abs(move) > max_move) {
       position = sent + (move > 0 ? max_move : -max_move);
+      // As in integrate(): far from 0, the rounded sum can land half an ulp further.
+      if (std::abs(position - sent) > max_move * speed_slack()) {
+        position = std::nextafter(position, sent);
+      }
       clamped = true;
       d.flags.velocity_limited = true;
     }
