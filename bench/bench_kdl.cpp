@@ -15,11 +15,15 @@
 #include <kdl/treeiksolvervel_wdls.hpp>
 #include <kdl/treejnttojacsolver.hpp>
 
+#include <array>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "bench_common.hpp"
+#include "bench_paired.hpp"
 #include "kdl_tree.hpp"
 
 namespace {
@@ -32,57 +36,49 @@ int q_nr(const KDL::Tree& tree, const std::string& joint_name) {
   return index;
 }
 
-void BM_KdlTreeIkVelWdls_paper22(benchmark::State& state) {
-  const eacik_bench::Scenario& s = eacik_bench::paper_scenario();
-  std::ifstream file(std::string(EACIK_MODEL_DIR) + "/humanoid_upper_body_22dof.urdf");
-  std::stringstream xml;
-  xml << file.rdbuf();
-  const auto parsed = urdf::parseURDF(xml.str());
-  if (!parsed) {
-    state.SkipWithError("urdfdom could not parse the model");
-    return;
+// KDL's period along the path, one per call; the tree is built from urdfdom's parse of the model.
+class KdlAlongPath {
+ public:
+  explicit KdlAlongPath(const urdf::ModelInterface& parsed)
+      : s_(eacik_bench::paper_scenario()),
+        tree_(kdl_tree(parsed)),
+        fk_(tree_),
+        jac_solver_(tree_),
+        ik_(tree_, tips_),
+        nj_(static_cast<int>(tree_.getNrOfJoints())),  // 22
+        q_(nj_),
+        qdot_(nj_),
+        J_{KDL::Jacobian(nj_), KDL::Jacobian(nj_)} {
+    // Column of every eacik joint in KDL's joint array; only the arms are solved for.
+    const eacik::PaperKinematics kin(s_.model, s_.topo);
+    for (const auto& n : kin.torso_names()) torso_col_.push_back(q_nr(tree_, n));
+    for (int k = 0; k < 2; ++k) {
+      for (const auto& n : kin.arm_names(k)) arm_col_[k].push_back(q_nr(tree_, n));
+    }
+    Eigen::MatrixXd Wq = Eigen::MatrixXd::Zero(nj_, nj_);
+    for (int k = 0; k < 2; ++k) {
+      for (int c : arm_col_[k]) Wq(c, c) = 1.0;
+    }
+    ik_.setWeightJS(Wq);
+    ik_.setLambda(1e-2);  // as eacik's DLS mu_max
+    // Start from eacik's static solution at t = 0 (same start as the eacik benchmarks).
+    eacik_bench::PathRunner<eacik::PaperEacIk> start(s_, eacik::SolverParams::paper());
+    q_.data.setZero();
+    for (int k = 0; k < 2; ++k) {
+      for (int i = 0; i < 8; ++i) q_(arm_col_[k][i]) = start.solver().position()[8 * k + i];
+    }
+    q_start_ = q_;
+    for (const auto& t : tips_) twists_[t] = KDL::Twist::Zero();
   }
-  const KDL::Tree tree = kdl_tree(*parsed);
-  const std::vector<std::string> tips{"left_tool", "right_tool"};
-  KDL::TreeFkSolverPos_recursive fk(tree);
-  KDL::TreeJntToJacSolver jac_solver(tree);
-  KDL::TreeIkSolverVel_wdls ik(tree, tips);
-  const int nj = static_cast<int>(tree.getNrOfJoints());  // 22
+  int joints() const { return nj_; }
 
-  // Column of every eacik joint in KDL's joint array; only the arms are solved for.
-  const eacik::PaperKinematics kin(s.model, s.topo);
-  std::vector<int> torso_col, arm_col[2];
-  for (const auto& n : kin.torso_names()) torso_col.push_back(q_nr(tree, n));
-  for (int k = 0; k < 2; ++k) {
-    for (const auto& n : kin.arm_names(k)) arm_col[k].push_back(q_nr(tree, n));
-  }
-  Eigen::MatrixXd Wq = Eigen::MatrixXd::Zero(nj, nj);
-  for (int k = 0; k < 2; ++k) {
-    for (int c : arm_col[k]) Wq(c, c) = 1.0;
-  }
-  ik.setWeightJS(Wq);
-  ik.setLambda(1e-2);  // as eacik's DLS mu_max
-
-  // Start from eacik's static solution at t = 0 (same start as the eacik benchmarks).
-  eacik_bench::PathRunner<eacik::PaperEacIk> start(s, eacik::SolverParams::paper());
-  KDL::JntArray q(nj), qdot(nj);
-  q.data.setZero();
-  for (int k = 0; k < 2; ++k) {
-    for (int i = 0; i < 8; ++i) q(arm_col[k][i]) = start.solver().position()[8 * k + i];
-  }
-  const KDL::JntArray q_start = q;
-  const double gain = eacik::SolverParams::paper().gain, dt = eacik_bench::kDt;
-  std::array<KDL::Jacobian, 2> J{KDL::Jacobian(nj), KDL::Jacobian(nj)};
-  KDL::Twists twists;
-  for (const auto& t : tips) twists[t] = KDL::Twist::Zero();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const eacik_bench::PathSample& x = s.path[i];
-    for (int c = 0; c < 3; ++c) q(torso_col[c]) = x.torso_position[c];
+  void operator()() {
+    const eacik_bench::PathSample& x = s_.path[i_];
+    for (int c = 0; c < 3; ++c) q_(torso_col_[c]) = x.torso_position[c];
     for (int k = 0; k < 2; ++k) {
       KDL::Frame pose;
-      fk.JntToCart(q, pose, tips[k]);
-      jac_solver.JntToJac(q, J[k], tips[k]);
+      fk_.JntToCart(q_, pose, tips_[k]);
+      jac_solver_.JntToJac(q_, J_[k], tips_[k]);
       const auto& ref = x.reference[k];
       KDL::Rotation R_ref;
       for (int a = 0; a < 3; ++a) {
@@ -93,22 +89,70 @@ void BM_KdlTreeIkVelWdls_paper22(benchmark::State& state) {
       const KDL::Twist error = KDL::diff(pose, target);  // rotation vector, root frame
       Eigen::Matrix<double, 6, 1> v;
       v << ref.linear_velocity, ref.angular_velocity;
-      for (int c = 0; c < 3; ++c) v -= J[k].data.col(torso_col[c]) * x.torso_velocity[c];
-      for (int r = 0; r < 6; ++r) v[r] += gain * error[r];
-      twists[tips[k]] = KDL::Twist(KDL::Vector(v[0], v[1], v[2]), KDL::Vector(v[3], v[4], v[5]));
+      for (int c = 0; c < 3; ++c) v -= J_[k].data.col(torso_col_[c]) * x.torso_velocity[c];
+      for (int r = 0; r < 6; ++r) v[r] += gain_ * error[r];
+      twists_[tips_[k]] = KDL::Twist(KDL::Vector(v[0], v[1], v[2]), KDL::Vector(v[3], v[4], v[5]));
     }
-    ik.CartToJnt(q, twists, qdot);
+    ik_.CartToJnt(q_, twists_, qdot_);
     for (int k = 0; k < 2; ++k) {
-      for (int c : arm_col[k]) q(c) += dt * qdot(c);
+      for (int c : arm_col_[k]) q_(c) += dt_ * qdot_(c);
     }
-    benchmark::DoNotOptimize(q.data.data());
-    if (++i == s.path.size()) {
-      i = 0;
-      q = q_start;
+    benchmark::DoNotOptimize(q_.data.data());
+    if (++i_ == s_.path.size()) {
+      i_ = 0;
+      q_ = q_start_;
     }
   }
-  state.counters["joints"] = nj;
+
+ private:
+  const eacik_bench::Scenario& s_;
+  const std::vector<std::string> tips_{"left_tool", "right_tool"};
+  const KDL::Tree tree_;
+  KDL::TreeFkSolverPos_recursive fk_;
+  KDL::TreeJntToJacSolver jac_solver_;
+  KDL::TreeIkSolverVel_wdls ik_;
+  const int nj_;
+  std::vector<int> torso_col_, arm_col_[2];
+  KDL::JntArray q_, qdot_, q_start_;
+  std::array<KDL::Jacobian, 2> J_;
+  KDL::Twists twists_;
+  const double gain_ = eacik::SolverParams::paper().gain, dt_ = eacik_bench::kDt;
+  std::size_t i_ = 0;
+};
+
+// Runs `body(kdl)` with KDL's period on urdfdom's parse of the shipped model, or skips the
+// benchmark when urdfdom cannot parse it.
+template <typename Body>
+void with_kdl(benchmark::State& state, Body&& body) {
+  std::ifstream file(std::string(EACIK_MODEL_DIR) + "/humanoid_upper_body_22dof.urdf");
+  std::stringstream xml;
+  xml << file.rdbuf();
+  const auto parsed = urdf::parseURDF(xml.str());
+  if (!parsed) {
+    state.SkipWithError("urdfdom could not parse the model");
+    return;
+  }
+  KdlAlongPath kdl(*parsed);
+  body(kdl);
+}
+
+void BM_KdlTreeIkVelWdls_paper22(benchmark::State& state) {
+  with_kdl(state, [&](KdlAlongPath& kdl) {
+    for (auto _ : state) kdl();
+    state.counters["joints"] = kdl.joints();
+  });
 }
 BENCHMARK(BM_KdlTreeIkVelWdls_paper22)->Name("BM_KdlTreeIkVelWdls/paper22");
+
+// KDL against EAC-IK (paper parameters), timed in alternation: ratio = KDL / EAC.
+void BM_Paired_kdl(benchmark::State& state) {
+  with_kdl(state, [&](KdlAlongPath& kdl) {
+    eacik_bench::PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(),
+                                                   eacik::SolverParams::paper());
+    eacik_bench::paired(
+        state, [&] { eacik_bench::step_once(eac); }, kdl);
+  });
+}
+BENCHMARK(BM_Paired_kdl)->Name("BM_Paired/kdl_over_eac_paper")->Iterations(1000);
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "bench_paired.hpp"
 
 namespace {
 
@@ -31,21 +32,43 @@ const std::vector<JointSample>& paper_joint_path() {
   return path;
 }
 
-void BM_Kinematics_paper22(benchmark::State& state) {
-  const eacik_bench::Scenario& s = eacik_bench::paper_scenario();
-  const std::vector<JointSample>& path = paper_joint_path();
-  const eacik::PaperKinematics kin(s.model, s.topo);
-  auto l = kin.make_tip(0), r = kin.make_tip(1);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const JointSample& q = path[i];
-    kin.compute(q.qb, q.q1, q.q2, l, r);
-    benchmark::DoNotOptimize(l.jacobian.data());
-    benchmark::DoNotOptimize(r.jacobian.data());
+// One kinematics pass per call, along the precomputed joint path.
+class KinematicsAlongPath {
+ public:
+  KinematicsAlongPath()
+      : path_(paper_joint_path()),
+        kin_(eacik_bench::paper_scenario().model, eacik_bench::paper_scenario().topo),
+        l_(kin_.make_tip(0)),
+        r_(kin_.make_tip(1)) {}
+  void operator()() {
+    const JointSample& q = path_[i_];
+    kin_.compute(q.qb, q.q1, q.q2, l_, r_);
+    benchmark::DoNotOptimize(l_.jacobian.data());
+    benchmark::DoNotOptimize(r_.jacobian.data());
     benchmark::ClobberMemory();
-    if (++i == path.size()) i = 0;
+    if (++i_ == path_.size()) i_ = 0;
   }
+
+ private:
+  const std::vector<JointSample>& path_;
+  const eacik::PaperKinematics kin_;
+  eacik::PaperKinematics::Tip l_, r_;
+  std::size_t i_ = 0;
+};
+
+void BM_Kinematics_paper22(benchmark::State& state) {
+  KinematicsAlongPath kinematics;
+  for (auto _ : state) kinematics();
 }
 BENCHMARK(BM_Kinematics_paper22)->Name("BM_Kinematics/paper22");
+
+// EAC-IK (paper parameters) against the kinematics pass, timed in alternation: ratio = EAC / kin.
+void BM_Paired_kinematics(benchmark::State& state) {
+  KinematicsAlongPath kinematics;
+  eacik_bench::PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(),
+                                                 eacik::SolverParams::paper());
+  eacik_bench::paired(state, kinematics, [&] { eacik_bench::step_once(eac); });
+}
+BENCHMARK(BM_Paired_kinematics)->Name("BM_Paired/eac_paper_over_kinematics")->Iterations(4000);
 
 }  // namespace

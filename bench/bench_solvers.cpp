@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "bench_paired.hpp"
 
 namespace {
 
@@ -65,6 +66,25 @@ BENCHMARK(BM_EacIkStep_recommended)->Name("BM_EacIkStep/recommended");
 BENCHMARK(BM_ZnnStep_paper)->Name("BM_ZnnStep/paper22");
 BENCHMARK(BM_ZnnStep_blockdiag)->Name("BM_ZnnStep/blockdiag");
 BENCHMARK(BM_DlsStep_paper)->Name("BM_DlsStep/paper22");
+
+// The ZNN baselines against EAC-IK (paper parameters), timed in alternation: ratio = ZNN / EAC.
+template <typename Baseline>
+void paired_with_eac(benchmark::State& state, const eacik::SolverParams& baseline) {
+  PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(), eacik::SolverParams::paper());
+  PathRunner<Baseline> other(eacik_bench::paper_scenario(), baseline);
+  eacik_bench::paired(
+      state, [&] { eacik_bench::step_once(eac); }, [&] { eacik_bench::step_once(other); });
+}
+void BM_Paired_znn(benchmark::State& s) {
+  paired_with_eac<eacik::ZnnIk<3, 8>>(s, eacik::SolverParams::paper());
+}
+void BM_Paired_znn_blockdiag(benchmark::State& s) {
+  paired_with_eac<eacik::ZnnIk<3, 8>>(s, block_diagonal());
+}
+BENCHMARK(BM_Paired_znn)->Name("BM_Paired/znn_over_eac_paper")->Iterations(2000);
+BENCHMARK(BM_Paired_znn_blockdiag)
+    ->Name("BM_Paired/znn_blockdiag_over_eac_paper")
+    ->Iterations(2000);
 
 // Each iteration runs the whole 40 s path (40 000 periods) from the static solve, timing every
 // step() with steady_clock; the counters are percentiles over all periods of all iterations

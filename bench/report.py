@@ -17,13 +17,14 @@ def load(path):
         agg = b.get("aggregate_name")
         if agg not in (None, "median"):
             continue
-        name = b.get("run_name", b["name"])
+        # A fixed iteration count adds "/iterations:N" to the name.
+        name = re.sub(r"/iterations:\d+$", "", b.get("run_name", b["name"]))
         if agg is None and name in med:
             continue  # prefer the median when both are present
         scale = TO_NS[b.get("time_unit", "ns")]
         entry = {"real": b["real_time"] * scale, "cpu": b["cpu_time"] * scale}
         for k in ("p50_ns", "p99_ns", "p999_ns", "max_ns", "substeps", "substepped",
-                  "rank_trigger", "error_trigger"):
+                  "rank_trigger", "error_trigger", "den_ns", "num_ns", "ratio"):
             if k in b:
                 entry[k] = b[k]
         med[name] = entry
@@ -50,7 +51,7 @@ def main():
                f"{ctx.get('library_build_type', '?')}; eacik is Release).")
     out += ["", "| benchmark | median real time | median CPU time |", "|---|---:|---:|"]
     for name, e in med.items():
-        if name.startswith("BM_Scaling") or name.startswith("BM_EacIkWorstCase"):
+        if name.startswith(("BM_Scaling", "BM_EacIkWorstCase", "BM_Paired")):
             continue
         out.append(f"| `{name}` | {fmt(e['real'])} | {fmt(e['cpu'])} |")
     c = lambda n: med[n]["cpu"] if n in med else float("nan")
@@ -61,25 +62,35 @@ def main():
     ir = lambda m: cg.get(m, float("nan"))
     E, R, K = "BM_EacIkStep/paper22", "BM_EacIkStep/recommended", "BM_Kinematics/paper22"
     Z, D = "BM_ZnnStep/paper22", "BM_KdlTreeIkVelWdls/paper22"
-    # (quantity, real-time value, CPU-time value, callgrind value, target text, test)
+    nan = float("nan")
+    p = lambda n: med.get("BM_Paired/" + n, {}).get("ratio", nan)
+    # (quantity, real-time value, CPU-time value, paired ratio, callgrind value, target, test)
     rows = [
-        ("EAC paper / Kinematics", t(E) / t(K), c(E) / c(K), ir("eac_paper") / ir("kinematics"),
-         "<= 1.5", lambda v: v <= 1.5),
-        ("ZNN stacked / EAC paper", t(Z) / t(E), c(Z) / c(E), ir("znn") / ir("eac_paper"), ">= 2",
-         lambda v: v >= 2),
-        ("KDL wdls + KDL kinematics / EAC paper", t(D) / t(E), c(D) / c(E), float("nan"), ">= 30",
-         lambda v: v >= 30),
-        ("EAC paper median [us]", t(E) / 1e3, c(E) / 1e3, float("nan"), "<= 1", lambda v: v <= 1),
-        ("EAC recommended median [us]", t(R) / 1e3, c(R) / 1e3, float("nan"), "<= 2",
+        ("EAC paper / Kinematics", t(E) / t(K), c(E) / c(K), p("eac_paper_over_kinematics"),
+         ir("eac_paper") / ir("kinematics"), "<= 1.5", lambda v: v <= 1.5),
+        ("ZNN stacked / EAC paper", t(Z) / t(E), c(Z) / c(E), p("znn_over_eac_paper"),
+         ir("znn") / ir("eac_paper"), ">= 2", lambda v: v >= 2),
+        ("KDL wdls + KDL kinematics / EAC paper", t(D) / t(E), c(D) / c(E),
+         p("kdl_over_eac_paper"), nan, ">= 30", lambda v: v >= 30),
+        ("EAC paper median [us]", t(E) / 1e3, c(E) / 1e3, nan, nan, "<= 1", lambda v: v <= 1),
+        ("EAC recommended median [us]", t(R) / 1e3, c(R) / 1e3, nan, nan, "<= 2",
          lambda v: v <= 2),
     ]
-    out += ["", "## Targets (judged on CPU time; real time shown too)", "",
-            "| quantity | real time | CPU time | callgrind Ir | target | holds |",
-            "|---|---:|---:|---:|---:|---|"]
-    for q, vr, vc, vi, tgt, ok in rows:
-        vi_s = "-" if vi != vi else f"{vi:.2f}"
-        out.append(f"| {q} | {vr:.2f} | {vc:.2f} | {vi_s} | {tgt} | "
-                   f"{'yes' if ok(vc) else '**no**'} |")
+    out += ["", "## Targets (ratios judged on the paired run where there is one, else on CPU time)",
+            "", "| quantity | real time | CPU time | paired | callgrind Ir | target | holds |",
+            "|---|---:|---:|---:|---:|---:|---|"]
+    for q, vr, vc, vp, vi, tgt, ok in rows:
+        show = lambda v: "-" if v != v else f"{v:.2f}"
+        judged = vp if vp == vp else vc
+        out.append(f"| {q} | {vr:.2f} | {vc:.2f} | {show(vp)} | {show(vi)} | {tgt} | "
+                   f"{'yes' if ok(judged) else '**no**'} |")
+    paired = [(n, e) for n, e in med.items() if n.startswith("BM_Paired/")]
+    if paired:
+        out += ["", "## Paired runs (the two workloads timed in alternation, blocks of 100 calls)",
+                "", "| benchmark | denominator per call | numerator per call | median ratio |",
+                "|---|---:|---:|---:|"]
+        for n, e in paired:
+            out.append(f"| `{n}` | {fmt(e['den_ns'])} | {fmt(e['num_ns'])} | {e['ratio']:.2f} |")
     out += ["", "## Per-period times along the whole 40 s path (steady_clock per step)", "",
             "| benchmark | p50 | p99 | p99.9 | max | sub-steps / period | periods sub-stepped "
             "| sigma_min(N) < 0.15 | max eps > 1e-2 |",

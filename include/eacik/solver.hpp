@@ -707,7 +707,9 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::apply_limits(const JointVe
                                                                    StepFlags& f) const {
   // Per joint: no rate that would cross a position limit within this step. Vectorized tests
   // first (no limit is near in most periods), then the joints concerned. For finite a and b,
-  // a > b exactly when a - b > 0; an infinite limit gives -inf there.
+  // a > b exactly when a - b > 0; an infinite limit gives -inf there. (A build that fuses
+  // h * rate - x into one FMA can decide a near tie differently; the clamp after each step
+  // keeps theta inside the limits either way.)
   const Scalar crossing =
       n_ == 0 ? Scalar(0)
               : (h * rate - (upper_ - theta)).cwiseMax((lower_ - theta) - h * rate).maxCoeff();
@@ -743,7 +745,8 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::integrate(Scalar h, const 
   // Where ulp(theta) is not small against v_max h (a continuous joint after many turns, above
   // all in float), the rounded sum can move a joint up to half an ulp further than h rate: the
   // next value back toward the start is then within v_max h (or the start itself: no motion).
-  // Excesses within speed_slack() are left alone, so that ordinary periods keep their bits.
+  // Excesses within speed_slack() are left alone, so that ordinary periods keep their bits in
+  // double (in float, a joint at 2-4 rad running at its limit in sub-steps can be shortened).
   const Scalar slack = speed_slack();
   if (n_ > 0 && ((theta_ - theta_sub_).cwiseAbs() - (h * slack) * vmax_).maxCoeff() > Scalar(0)) {
     for (int i = 0; i < n_; ++i) {
