@@ -1,6 +1,7 @@
 // Two workloads timed in alternation, for ratios that a change of the machine's speed between
 // benchmarks cannot distort (the shared VM of docs/performance.md has a fast and a slow state,
-// about 1.25x apart, each lasting minutes, so separately measured medians can come from both).
+// about 1.3x apart, lasting seconds to minutes, so separately measured medians can come from
+// both).
 #pragma once
 
 #include <benchmark/benchmark.h>
