@@ -7,9 +7,11 @@ endfunction()
 eacik_add_example(model_info model_info.cpp)
 eacik_add_example(controller_loop controller_loop.cpp)
 
-# Reproduction of the paper's Sections 4-5 (docs/results.md).
-eacik_add_example(paper_simulation paper_simulation.cpp)
-eacik_add_example(noise_sweep noise_sweep.cpp)
-eacik_add_example(gamma_sweep gamma_sweep.cpp)
-eacik_add_example(circle_tracking circle_tracking.cpp)
-eacik_add_example(square_transport square_transport.cpp)
+# Reproduction of the paper's Sections 4-5 (docs/results.md), on shared code compiled once.
+add_library(eacik_repro STATIC common/reproduction.cpp)
+target_link_libraries(eacik_repro PUBLIC eacik_instances PRIVATE eacik_warnings)
+target_compile_definitions(eacik_repro PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}")
+foreach(program paper_simulation noise_sweep gamma_sweep circle_tracking square_transport)
+  eacik_add_example(${program} ${program}.cpp)
+  target_link_libraries(${program} PRIVATE eacik_repro)
+endforeach()

@@ -2,16 +2,15 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
-# One executable per file; `LABELS` lets `ctest -L` pick groups.
+# One executable per file; `LABELS` lets `ctest -L` pick groups. INSTANCES: the precompiled
+# solver instantiations to link (default eacik_instances).
 function(eacik_add_test name)
-  cmake_parse_arguments(ARG "NO_INSTANCES" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  if(ARG_NO_INSTANCES)
-    target_link_libraries(${name} PRIVATE eacik::eacik)
-  else()
-    target_link_libraries(${name} PRIVATE eacik_instances)
+  cmake_parse_arguments(ARG "" "INSTANCES" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_INSTANCES)
+    set(ARG_INSTANCES eacik_instances)
   endif()
-  target_link_libraries(${name} PRIVATE eacik_warnings GTest::gtest_main ${ARG_LIBS})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_INSTANCES} eacik_warnings GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
                                            EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -27,8 +26,24 @@ eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
-eacik_add_test(test_no_alloc NO_INSTANCES SOURCES test_no_alloc.cpp no_alloc_dynamic.cpp no_alloc_euler.cpp
-               no_alloc_znn.cpp no_alloc_dls.cpp stress.cpp)
+# The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
+# eacik_instances carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where the
+# build defines NDEBUG (Release) they link their own instances of the solver types they use,
+# compiled without NDEBUG (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+if(" ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} " MATCHES " [-/]DNDEBUG ")
+  set(checked_types eac_fixed eac_euler_fixed znn_fixed eac_dynamic dls_dynamic malloc_check)
+  list(TRANSFORM checked_types PREPEND ${PROJECT_SOURCE_DIR}/src/instances/)
+  list(TRANSFORM checked_types APPEND .cpp)
+  add_library(eacik_instances_checked STATIC ${checked_types})
+  target_compile_options(eacik_instances_checked PRIVATE -UNDEBUG)
+  target_link_libraries(eacik_instances_checked PUBLIC eacik PRIVATE eacik_warnings)
+  target_compile_definitions(eacik_instances_checked PUBLIC EACIK_EXTERN_TEMPLATES EIGEN_RUNTIME_NO_MALLOC)
+  set(no_alloc_instances eacik_instances_checked)
+else()
+  set(no_alloc_instances eacik_instances)
+endif()
+eacik_add_test(test_no_alloc INSTANCES ${no_alloc_instances} SOURCES test_no_alloc.cpp stress.cpp)
 
 if(orocos_kdl_FOUND)
   eacik_add_test(test_kdl SOURCES test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})

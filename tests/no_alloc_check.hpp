@@ -2,9 +2,12 @@
 #pragma once
 
 // Eigen allocates with malloc, not operator new: its own check (an eigen_assert, which NDEBUG
-// would compile out) is what catches a dynamic-size temporary. Both are armed here.
+// would compile out) is what catches a dynamic-size temporary. Both are armed here. The solver
+// code itself comes precompiled, with the same macro and without NDEBUG (tests/CMakeLists.txt).
 #undef NDEBUG
-#define EIGEN_RUNTIME_NO_MALLOC
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#error "EIGEN_RUNTIME_NO_MALLOC must come from the build, as for the instances linked"
+#endif
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -1,6 +1,0 @@
-// No-allocation check for one solver type (see test_no_alloc.cpp).
-#include "no_alloc_check.hpp"
-
-TEST(NoAlloc, EacIkEuler) {
-  eacik_test::expect_no_allocation<eacik::EacIk<3, 8, eacik::EulerZYX>>();
-}
