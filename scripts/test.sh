@@ -7,7 +7,8 @@
 #      EACIK_FUZZ_SECONDS (default 60) seconds; any finding fails. Skipped, with a message, when
 #      clang-14 or its runtime (libclang-rt-14-dev) is missing, or when EACIK_FUZZ_SECONDS=0.
 #      It runs in the background during stage 2's build (its output, build-fuzz/fuzz.log, is
-#      printed at the end): the fuzzer uses one core, and the build's link steps leave one idle.
+#      printed at the end): its build is short, its 60 s run takes one core, and the stages
+#      before it leave a core idle in their serial parts (link steps, the last compilations).
 # Each stage prints its wall time. See docs/reliability.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,11 @@ ctest --test-dir build --output-on-failure --parallel "$jobs" --timeout 900
 fuzz_seconds=${EACIK_FUZZ_SECONDS:-60}
 runtime_dir=$(clang++-14 -print-runtime-dir 2>/dev/null || true)
 fuzz_pid=""
+stop_fuzzer() {
+  kill -- -"$fuzz_pid" 2>/dev/null || true
+  echo "test.sh: fuzzer stopped; the end of build-fuzz/fuzz.log:" >&2
+  tail -n 20 build-fuzz/fuzz.log >&2 || true
+}
 if [ "$fuzz_seconds" = 0 ]; then
   echo "test.sh: fuzzing skipped (EACIK_FUZZ_SECONDS=0)"
 elif ! command -v clang++-14 >/dev/null 2>&1 || ! ls "$runtime_dir"/libclang_rt.fuzzer-*.a >/dev/null 2>&1; then
@@ -32,11 +38,13 @@ elif ! command -v clang++-14 >/dev/null 2>&1 || ! ls "$runtime_dir"/libclang_rt.
 else
   stage "libFuzzer build and ${fuzz_seconds} s run started in the background"
   mkdir -p build-fuzz
-  # Its own process group (setsid), so that a failing stage below, which ends this script, ends
-  # the fuzzer as well.
-  setsid scripts/fuzz.sh "$fuzz_seconds" > build-fuzz/fuzz.log 2>&1 &
+  # Its own process group (job control on for the launch: the group id is its pid), so that a
+  # failing stage below, which ends this script, stops the fuzzer as well.
+  set -m
+  scripts/fuzz.sh "$fuzz_seconds" < /dev/null > build-fuzz/fuzz.log 2>&1 &
   fuzz_pid=$!
-  trap 'kill -- -"$fuzz_pid" 2>/dev/null || true' EXIT
+  set +m
+  trap 'stop_fuzzer' EXIT
 fi
 
 # ASAN_OPTIONS and UBSAN_OPTIONS come from the test preset (CMakePresets.json).

@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
-# One executable per file; `LABELS` lets `ctest -L` pick groups. INSTANCES: the precompiled
-# solver instantiations to link (default eacik_instances).
+# One executable per file. INSTANCES: the precompiled solver instantiations to link (default
+# eacik_instances; never two such libraries in one target: their symbols are weak, so the linker
+# would keep either copy without a word).
 function(eacik_add_test name)
   cmake_parse_arguments(ARG "" "INSTANCES" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_INSTANCES)
@@ -28,10 +29,13 @@ eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 # The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
 # eacik_instances carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where the
-# build defines NDEBUG (Release) they link their own instances of the solver types they use,
-# compiled without NDEBUG (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing).
+# build defines NDEBUG (Release; any configuration of a multi-configuration generator) they link
+# their own instances of the solver types they use, compiled without NDEBUG
+# (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing).
+get_property(multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
-if(" ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} " MATCHES " [-/]DNDEBUG ")
+set(build_flags " ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ")
+if(multi_config OR build_flags MATCHES " [-/]D *NDEBUG(=[^ ]*)? ")
   set(checked_types eac_fixed eac_euler_fixed znn_fixed eac_dynamic dls_dynamic malloc_check)
   list(TRANSFORM checked_types PREPEND ${PROJECT_SOURCE_DIR}/src/instances/)
   list(TRANSFORM checked_types APPEND .cpp)

@@ -59,8 +59,8 @@ bool eigen_malloc_check_armed() noexcept;  // src/instances/malloc_check.cpp
 }
 
 // The solver code runs from the linked instances: they must carry Eigen's check too, or the
-// tests below could not see an Eigen allocation there. Then a run-time-size solver's constructor,
-// which sizes Eigen vectors, stops in the check when allocation is forbidden.
+// tests below could not see an Eigen allocation there (the flag is compiled with their flags).
+// Then the check must stop a run-time-size solver's constructor, which sizes Eigen vectors.
 TEST(NoAllocDeathTest, EigenCheckIsArmed) {
   ASSERT_TRUE(eacik::instances::eigen_malloc_check_armed())
       << "the linked solver instances are compiled without Eigen's allocation check";
