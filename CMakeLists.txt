@@ -49,10 +49,15 @@ target_link_libraries(eacik PUBLIC Eigen3::Eigen urdfdom::urdfdom_model PRIVATE 
 # EIGEN_RUNTIME_NO_MALLOC arms Eigen's allocation check (an eigen_assert, so nothing where NDEBUG
 # is defined); with it, a build without NDEBUG (the `asan` preset) runs the no-allocation tests on
 # these same instances instead of compiling the solvers once more.
+# eacik_add_instances(name sources...): a library of such instances; every one carries the same
+# definitions, which the code that links it must share.
+function(eacik_add_instances name)
+  add_library(${name} STATIC ${ARGN})
+  target_link_libraries(${name} PUBLIC eacik PRIVATE eacik_warnings)
+  target_compile_definitions(${name} PUBLIC EACIK_EXTERN_TEMPLATES EIGEN_RUNTIME_NO_MALLOC)
+endfunction()
 file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
-add_library(eacik_instances STATIC ${EACIK_INSTANCE_SOURCES})
-target_link_libraries(eacik_instances PUBLIC eacik PRIVATE eacik_warnings)
-target_compile_definitions(eacik_instances PUBLIC EACIK_EXTERN_TEMPLATES EIGEN_RUNTIME_NO_MALLOC)
+eacik_add_instances(eacik_instances ${EACIK_INSTANCE_SOURCES})
 
 # Where the shipped models are, for examples and tests run from the build tree.
 set(EACIK_MODEL_DIR "${PROJECT_SOURCE_DIR}/models" CACHE PATH "Directory of the URDF models used by tests and examples")
