@@ -45,7 +45,10 @@ if(multi_config OR build_flags MATCHES " [-/]D *NDEBUG(=[^ ]*)? ")
 else()
   set(no_alloc_instances eacik_instances)
 endif()
-eacik_add_test(test_no_alloc INSTANCES ${no_alloc_instances} SOURCES test_no_alloc.cpp stress.cpp)
+eacik_add_test(test_no_alloc INSTANCES ${no_alloc_instances}
+               SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
+# The solver in float (instantiated here: the precompiled instances are double only).
+eacik_add_test(test_float SOURCES test_float.cpp count_new.cpp)
 
 if(orocos_kdl_FOUND)
   eacik_add_test(test_kdl SOURCES test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})

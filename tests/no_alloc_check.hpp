@@ -16,11 +16,12 @@
 
 namespace eacik_test {
 
-/// Counts global operator new calls (defined in test_no_alloc.cpp).
+/// Counts global operator new calls (defined in count_new.cpp).
 extern std::atomic<long> g_allocations;
 
 template <typename S>
 void expect_no_allocation() {
+  using Scalar = typename S::Vector3::Scalar;
   const auto& robot = eacik_test::PaperRobot::get();
   eacik::SolverParams task_weighted = eacik::SolverParams::recommended();
   task_weighted.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
@@ -28,28 +29,32 @@ void expect_no_allocation() {
        {eacik::SolverParams::paper(), eacik::SolverParams::recommended(), task_weighted}) {
     p.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
     S ik(robot.model, robot.topo, p);
-    const typename S::JointVector posture = eacik::paper::comfort_posture();
+    const typename S::JointVector posture = eacik::paper::comfort_posture().cast<Scalar>();
     typename S::ArmVector q1 = posture.head(8), q2 = posture.tail(8);
     Eigen::Vector3d qb, qbd;
     eacik::paper::torso(0.0, qb, qbd);
     const auto res = ik.solve_static(
-        typename S::TorsoVector(qb), eacik::paper::to_pose_reference(eacik::paper::section4(0, 0)),
-        eacik::paper::to_pose_reference(eacik::paper::section4(1, 0)), q1, q2);
+        typename S::TorsoVector(qb.cast<Scalar>()),
+        eacik::paper::to_pose_reference(eacik::paper::section4(0, 0)).template cast<Scalar>(),
+        eacik::paper::to_pose_reference(eacik::paper::section4(1, 0)).template cast<Scalar>(), q1,
+        q2);
     ASSERT_TRUE(res.converged) << res.message;
     ik.reset(q1, q2);
     auto in = ik.make_input();
     auto out = ik.make_output();
-    typename S::JointVector user = S::JointVector::Constant(16, 0.01);
+    typename S::JointVector user = S::JointVector::Constant(16, Scalar(0.01));
     in.secondary = &user;
     eacik::paper::ReferenceNoise noise(eacik::paper::section4, 10.0, 1e-3, 35.0, 7);
-    std::vector<eacik::PoseReference<double>> refs(2 * 10000);
-    std::vector<Eigen::Vector3d> torso_q(10000), torso_qd(10000);
+    std::vector<eacik::PoseReference<Scalar>> refs(2 * 10000);
+    std::vector<Eigen::Matrix<Scalar, 3, 1>> torso_q(10000), torso_qd(10000);
     for (int i = 0; i < 10000; ++i) {
-      eacik::paper::torso(i * 1e-3, torso_q[i], torso_qd[i]);
+      eacik::paper::torso(i * 1e-3, qb, qbd);
+      torso_q[i] = qb.cast<Scalar>();
+      torso_qd[i] = qbd.cast<Scalar>();
       for (int k = 0; k < 2; ++k) {
         auto r = eacik::paper::section4(k, i * 1e-3);
         noise.apply(k, r);
-        refs[2 * i + k] = eacik::paper::to_pose_reference(r);
+        refs[2 * i + k] = eacik::paper::to_pose_reference(r).template cast<Scalar>();
       }
     }
     const long before = g_allocations.load();

@@ -39,7 +39,8 @@ struct RunMetrics {
 };
 
 /// Runs `Solver` along `reference(arm, t)` with the Section 4 torso motion for `duration` [s]
-/// from a static solve at t = 0; `noise` (may be null) perturbs the pose references.
+/// from a static solve at t = 0; `noise` (may be null) perturbs the pose references. Inputs are
+/// rounded to the solver's Scalar; the errors are measured in double.
 template <typename Solver, typename RefFn>
 RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double duration,
                     eacik::paper::ReferenceNoise* noise,
@@ -47,20 +48,24 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
   const PaperRobot& robot = PaperRobot::get();
   Solver ik(robot.model, robot.topo, params);
   if (posture) ik.set_posture(*posture);
+  using Scalar = typename Solver::Vector3::Scalar;
   using TV = typename Solver::TorsoVector;
   using AV = typename Solver::ArmVector;
+  using Kinematics = eacik::DualArmKinematics<Solver::Kinematics::kTorso, Solver::Kinematics::kArm>;
+  const auto ref_at = [&](int k, double t) {
+    return eacik::paper::to_pose_reference(reference(k, t)).template cast<Scalar>();
+  };
   const double dt = params.dt;
   Eigen::Vector3d qb, qbd;
   eacik::paper::torso(0.0, qb, qbd);
   const typename Solver::JointVector start = posture ? *posture : ik.position();
   AV q1 = start.head(ik.kinematics().na(0)), q2 = start.tail(ik.kinematics().na(1));
-  const auto res = ik.solve_static(TV(qb), eacik::paper::to_pose_reference(reference(0, 0.0)),
-                                   eacik::paper::to_pose_reference(reference(1, 0.0)), q1, q2);
+  const auto res = ik.solve_static(TV(qb.cast<Scalar>()), ref_at(0, 0.0), ref_at(1, 0.0), q1, q2);
   EXPECT_TRUE(res.converged) << res.message;
   ik.reset(q1, q2);
   auto in = ik.make_input();
   auto out = ik.make_output();
-  const auto& kin = ik.kinematics();
+  const Kinematics kin(robot.model, robot.topo);
   auto tl = kin.make_tip(0), tr = kin.make_tip(1);
   RunMetrics m;
   const long n = static_cast<long>(std::llround(duration / dt));
@@ -71,19 +76,22 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
   for (long i = 0; i < n; ++i) {
     const double t = i * dt;
     eacik::paper::torso(t, qb, qbd);
-    in.torso_position = TV(qb);
-    in.torso_velocity = TV(qbd);
+    in.torso_position = TV(qb.cast<Scalar>());
+    in.torso_velocity = TV(qbd.cast<Scalar>());
     for (int k = 0; k < 2; ++k) {
       eacik::paper::RpyReference r = reference(k, t);
       if (noise) noise->apply(k, r);
-      in.reference[k] = eacik::paper::to_pose_reference(r);
+      in.reference[k] = eacik::paper::to_pose_reference(r).template cast<Scalar>();
     }
     if (ik.step(in, out) == eacik::StepStatus::RejectedInput) ++m.rejected;
     // The command is for t + dt: compare with the clean reference there.
     eacik::paper::torso(t + dt, qb, qbd);
     for (int which = 0; which < 2; ++which) {
-      const auto& q = which == 0 ? out.command_position : out.ik_position;
-      kin.forward(TV(qb), AV(q.head(kin.na(0))), AV(q.tail(kin.na(1))), tl, tr);
+      const Eigen::VectorXd q =
+          (which == 0 ? out.command_position : out.ik_position).template cast<double>();
+      kin.forward(typename Kinematics::TorsoVector(qb),
+                  typename Kinematics::ArmVector(q.head(kin.na(0))),
+                  typename Kinematics::ArmVector(q.tail(kin.na(1))), tl, tr);
       Eigen::Matrix<double, 6, 1> E[2];
       for (int k = 0; k < 2; ++k) {
         const auto ref = eacik::paper::to_pose_reference(reference(k, t + dt));
@@ -106,12 +114,13 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
     m.finite = m.finite && out.command_position.allFinite() && out.command_velocity.allFinite() &&
                out.ik_position.allFinite() && out.diagnostics.eps.allFinite();
     for (int j = 0; j < ik.num_joints(); ++j) {
-      m.max_speed_ratio = std::max(m.max_speed_ratio, std::abs(out.command_velocity[j]) / vmax[j]);
-      m.max_speed_ratio = std::max(m.max_speed_ratio, std::abs(out.ik_velocity[j]) / vmax[j]);
+      const double v = vmax[j], low = lo[j], high = hi[j];
+      const double c = out.command_position[j], q = out.ik_position[j];
+      m.max_speed_ratio =
+          std::max(m.max_speed_ratio, std::abs(double(out.command_velocity[j])) / v);
+      m.max_speed_ratio = std::max(m.max_speed_ratio, std::abs(double(out.ik_velocity[j])) / v);
       m.max_position_violation =
-          std::max({m.max_position_violation, out.command_position[j] - hi[j],
-                    lo[j] - out.command_position[j], out.ik_position[j] - hi[j],
-                    lo[j] - out.ik_position[j]});
+          std::max({m.max_position_violation, c - high, low - c, q - high, low - q});
     }
   }
   m.steps = static_cast<int>(n);

@@ -450,6 +450,25 @@ TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
   EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
   EXPECT_GT(far.error[1], 1.0);
   EXPECT_TRUE(q2.allFinite());
+  // The errors are printed as figures (they were fixed-point, "0.000000" for the arm that had
+  // converged), with the tolerance.
+  EXPECT_NE(far.message.find("tolerance 1e-10"), std::string::npos) << far.message;
+  EXPECT_EQ(far.message.find("0.000000"), std::string::npos) << far.message;
+  // A tolerance below double's rounding: the message says so, not "out of reach".
+  {
+    eacik::StaticSolveOptions tight;
+    tight.tolerance = 1e-20;
+    tight.max_iterations = 50;
+    auto l = left, r = right;
+    r.position -= Eigen::Vector3d(2.0, 0.0, 0.0);
+    q1 = posture.head<8>();
+    q2 = posture.tail<8>();
+    const auto below = ik.solve_static(qb, l, r, q1, q2, tight);
+    EXPECT_FALSE(below.converged);
+    EXPECT_NE(below.message.find("within 64 rounding units of double"), std::string::npos)
+        << below.message;
+    EXPECT_EQ(below.message.find("out of reach"), std::string::npos) << below.message;
+  }
   // Bad options: a NaN tolerance made every error "within" it, a false success at iteration 0.
   right.position -= Eigen::Vector3d(2.0, 0.0, 0.0);
   for (const auto& [change, needle] :

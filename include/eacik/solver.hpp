@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -80,6 +81,17 @@ struct PoseReference {
   Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< base_R_ref
   Eigen::Matrix<Scalar, 3, 1> linear_velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();   ///< [m/s]
   Eigen::Matrix<Scalar, 3, 1> angular_velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< [rad/s]
+
+  /// The same reference in another Scalar (a double reference for a float solver, say).
+  template <typename T>
+  PoseReference<T> cast() const {
+    PoseReference<T> r;
+    r.position = position.template cast<T>();
+    r.rotation = rotation.template cast<T>();
+    r.linear_velocity = linear_velocity.template cast<T>();
+    r.angular_velocity = angular_velocity.template cast<T>();
+    return r;
+  }
 };
 
 /// Outcome of DualArmIk::solve_static().
@@ -92,10 +104,20 @@ struct StaticSolveResult {
 
 /// Options of DualArmIk::solve_static().
 struct StaticSolveOptions {
-  double tolerance = 1e-10;  ///< weighted error norm to reach per arm [w]
+  double tolerance = 1e-10;  ///< weighted error norm to reach per arm [w] (see defaults())
   int max_iterations = 500;  ///< Newton iterations at most
   double damping = 1e-4;     ///< damping of the per-arm least-squares step [-]
   double max_step = 0.2;     ///< largest joint change per iteration [rad] or [m]
+
+  /// The options a solver in Scalar uses by default: a tolerance of 1e-10, or 16 rounding units
+  /// of a coarser Scalar (1.9e-6 in float, whose rounding leaves Newton's error near 1e-7 on a
+  /// robot of a metre's reach, so that 1e-10 is never reached).
+  template <typename Scalar>
+  static StaticSolveOptions defaults() {
+    StaticSolveOptions o;
+    o.tolerance = std::max(1e-10, 16 * double(Eigen::NumTraits<Scalar>::epsilon()));
+    return o;
+  }
 };
 
 /// Dual-arm IK on a torso of NB joints (given, not solved) and two arms of NA joints each.
@@ -166,9 +188,10 @@ class DualArmIk {
 
   /// Brings both arms onto the given poses at torso position qb, from (and into) q_left, q_right.
   /// Respects position limits. Not real-time (a Newton iteration); never changes the solver state.
-  StaticSolveResult solve_static(const TorsoVector& qb, const Reference& left,
-                                 const Reference& right, ArmVector& q_left, ArmVector& q_right,
-                                 const StaticSolveOptions& options = {}) const;
+  StaticSolveResult solve_static(
+      const TorsoVector& qb, const Reference& left, const Reference& right, ArmVector& q_left,
+      ArmVector& q_right,
+      const StaticSolveOptions& options = StaticSolveOptions::defaults<Scalar>()) const;
 
   /// An Output sized for this solver (allocates for Dynamic sizes: call before the loop).
   Output make_output() const;
@@ -999,9 +1022,11 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
   }
   // Options a NaN or a negative count would turn into a false success or a misleading message.
   const auto bad_option = [&](const char* name, double value) {
-    result.message = std::string("solve_static: options.") + name + " = " + std::to_string(value) +
-                     " is invalid (tolerance and damping: finite, >= 0; max_step: finite, > 0; "
-                     "max_iterations: >= 0)";
+    std::ostringstream why;
+    why << "solve_static: options." << name << " = " << value
+        << " is invalid (tolerance and damping: finite, >= 0; max_step: finite, > 0; "
+           "max_iterations: >= 0)";
+    result.message = why.str();
     return result;
   };
   if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance)) {
@@ -1059,10 +1084,23 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
       return result;
     }
   }
-  result.message = "solve_static: did not converge in " + std::to_string(options.max_iterations) +
-                   " iterations (left error " + std::to_string(result.error[0]) + ", right error " +
-                   std::to_string(result.error[1]) +
-                   "): pose out of reach, or blocked by joint limits";
+  std::ostringstream why;
+  why << "solve_static: did not converge in " << options.max_iterations
+      << " iterations (left error " << result.error[0] << ", right error " << result.error[1]
+      << ", tolerance " << options.tolerance << "): ";
+  // Errors left at the Scalar's rounding are not a reach problem: say what is.
+  const double rounding = 64 * double(Eigen::NumTraits<Scalar>::epsilon());
+  if (std::max(result.error[0], result.error[1]) <= rounding) {
+    const char* scalar = std::is_same_v<Scalar, float>    ? "float"
+                         : std::is_same_v<Scalar, double> ? "double"
+                                                          : "Scalar";
+    why << "both errors are within 64 rounding units of " << scalar
+        << ", so the tolerance is below what it resolves here (StaticSolveOptions::defaults<"
+        << scalar << ">() has " << StaticSolveOptions::defaults<Scalar>().tolerance << ")";
+  } else {
+    why << "pose out of reach, or blocked by joint limits";
+  }
+  result.message = why.str();
   return result;
 }
 
