@@ -7,7 +7,8 @@
 #   extra flags   passed to libFuzzer after the script's own, e.g. -fork=2
 # Environment:
 #   EACIK_FUZZ_WORKDIR  keep the scratch corpus there and reuse it on the next run (default: a
-#                       fresh mktemp directory, deleted after a clean run)
+#                       fresh mktemp directory, deleted after a clean run or when the script is
+#                       stopped by SIGTERM or SIGINT; kept with the reproducers after a finding)
 #
 # Exits non-zero when the build fails or libFuzzer reports a crash, leak, timeout, out-of-memory
 # or sanitizer error; the reproducer is left in the work directory's artifacts/.
@@ -41,6 +42,10 @@ if [[ -n "${EACIK_FUZZ_WORKDIR:-}" ]]; then
 else
   work="$(mktemp -d "${TMPDIR:-/tmp}/eacik-fuzz.XXXXXX")"
   keep=0
+  # Stopped from outside (scripts/test.sh stops it when a later stage fails): the run found
+  # nothing yet, so its scratch directory goes too.
+  trap 'rm -rf "${work}"; exit 143' TERM
+  trap 'rm -rf "${work}"; exit 130' INT
 fi
 corpus="${work}/corpus"
 artifacts="${work}/artifacts"
