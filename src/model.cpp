@@ -5,6 +5,7 @@
 #include <string>
 
 #include "eacik/errors.hpp"
+#include "text.hpp"
 
 namespace eacik {
 
@@ -46,12 +47,12 @@ Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
       throw ModelError(who + " has a non-finite placement");
     }
     if (std::isnan(j.lower) || std::isnan(j.upper) || j.lower > j.upper) {
-      throw ModelError(who + " has an invalid range [" + std::to_string(j.lower) + ", " +
-                       std::to_string(j.upper) + "]");
+      throw ModelError(who + " has an invalid range [" + detail::number(j.lower) + ", " +
+                       detail::number(j.upper) + "]");
     }
     if (!(j.velocity_limit > 0.0)) {
       throw ModelError(who + " has a non-positive velocity limit " +
-                       std::to_string(j.velocity_limit));
+                       detail::number(j.velocity_limit));
     }
   }
   if (find_link(root_link_) < 0) {

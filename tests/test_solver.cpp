@@ -502,6 +502,26 @@ TEST(SolverPosture, TargetsOutsideTheLimitsAreRefusedByName) {
               std::string::npos)
         << e.what();
   }
+  // A position a rounding beyond its limit is refused, and the message shows it outside: with
+  // six decimals it read "1.570796 is ... outside [-1.570796, 1.570796]".
+  const eacik::PaperEacIk::JointVector start = eacik::paper::comfort_posture();
+  eacik::PaperEacIk::ArmVector q1 = start.head<8>(), q2 = start.tail<8>();
+  q1[3] = std::nextafter(ik.upper_limit()[3], 10.0);
+  try {
+    ik.reset(q1, q2);
+    ADD_FAILURE() << "expected ParameterError";
+  } catch (const eacik::ParameterError& e) {
+    std::ostringstream value, limit;
+    value.precision(17);
+    limit.precision(17);
+    value << q1[3];
+    limit << ik.upper_limit()[3];
+    ASSERT_NE(value.str(), limit.str());
+    EXPECT_NE(std::string(e.what()).find("position " + value.str() + " is not finite"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(", " + limit.str() + "]"), std::string::npos) << e.what();
+  }
   eacik::DynamicEacIk dyn(robot.model, robot.topo);
   try {
     dyn.set_posture(Eigen::VectorXd::Zero(3));

@@ -259,6 +259,11 @@ TEST(Model, HandAssembledModelsAreChecked) {
   expect_refused([](auto& j, auto&, auto&) { j[0].parent = -3; }, "invalid parent index -3");
   expect_refused([](auto& j, auto&, auto&) { j[1].velocity_limit = 0; }, "'bc' has a non-positive");
   expect_refused([](auto& j, auto&, auto&) { j[0].lower = 2; }, "'ab' has an invalid range");
+  // Figures with their digits (they were fixed-point: "-0.000000", "[1.000000, 1.000000]").
+  expect_refused([](auto& j, auto&, auto&) { j[1].velocity_limit = -1e-9; },
+                 "non-positive velocity limit -1e-09");
+  expect_refused([](auto& j, auto&, auto&) { j[0].lower = 1.0000001; },
+                 "invalid range [1.0000001, 1]");
   expect_refused([](auto&, auto& l, auto&) { l[2].parent_link = "ghost"; }, "'ghost'");
   expect_refused([](auto&, auto&, auto& root) { root = "nowhere"; }, "'nowhere'");
 }

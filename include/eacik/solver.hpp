@@ -454,10 +454,12 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::require_within_limits(
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(double(q[i])) || q[i] < lower_[i] || q[i] > upper_[i]) {
       const std::string name = i < na1_ ? kin_.arm_names(0)[i] : kin_.arm_names(1)[i - na1_];
-      throw ParameterError(std::string(caller) + ": joint '" + name + "' " + what + " " +
-                           std::to_string(double(q[i])) + " is not finite or outside [" +
-                           std::to_string(double(lower_[i])) + ", " +
-                           std::to_string(double(upper_[i])) + "]");
+      // Every digit: a measured position a rounding beyond its limit must not read as inside.
+      std::ostringstream why;
+      why.precision(std::numeric_limits<Scalar>::max_digits10);
+      why << caller << ": joint '" << name << "' " << what << " " << q[i]
+          << " is not finite or outside [" << lower_[i] << ", " << upper_[i] << "]";
+      throw ParameterError(why.str());
     }
   }
 }
