@@ -68,6 +68,7 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
   const Kinematics kin(robot.model, robot.topo);
   auto tl = kin.make_tip(0), tr = kin.make_tip(1);
   RunMetrics m;
+  Eigen::Matrix<double, Solver::kJoints, 1> q(ik.num_joints());  // a period's joints, in double
   const long n = static_cast<long>(std::llround(duration / dt));
   const typename Solver::JointVector& lo = ik.lower_limit();
   const typename Solver::JointVector& hi = ik.upper_limit();
@@ -87,8 +88,7 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
     // The command is for t + dt: compare with the clean reference there.
     eacik::paper::torso(t + dt, qb, qbd);
     for (int which = 0; which < 2; ++which) {
-      const Eigen::VectorXd q =
-          (which == 0 ? out.command_position : out.ik_position).template cast<double>();
+      q = (which == 0 ? out.command_position : out.ik_position).template cast<double>();
       kin.forward(typename Kinematics::TorsoVector(qb),
                   typename Kinematics::ArmVector(q.head(kin.na(0))),
                   typename Kinematics::ArmVector(q.tail(kin.na(1))), tl, tr);
@@ -115,12 +115,12 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
                out.ik_position.allFinite() && out.diagnostics.eps.allFinite();
     for (int j = 0; j < ik.num_joints(); ++j) {
       const double v = vmax[j], low = lo[j], high = hi[j];
-      const double c = out.command_position[j], q = out.ik_position[j];
+      const double c = out.command_position[j], theta = out.ik_position[j];
       m.max_speed_ratio =
           std::max(m.max_speed_ratio, std::abs(double(out.command_velocity[j])) / v);
       m.max_speed_ratio = std::max(m.max_speed_ratio, std::abs(double(out.ik_velocity[j])) / v);
       m.max_position_violation =
-          std::max({m.max_position_violation, c - high, low - c, q - high, low - q});
+          std::max({m.max_position_violation, c - high, low - c, theta - high, low - theta});
     }
   }
   m.steps = static_cast<int>(n);
