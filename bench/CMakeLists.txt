@@ -8,11 +8,34 @@ add_library(eacik_bench_common STATIC bench_common.cpp)
 target_link_libraries(eacik_bench_common PUBLIC eacik_instances PRIVATE eacik_warnings)
 target_compile_definitions(eacik_bench_common PUBLIC EACIK_MODEL_DIR="${EACIK_MODEL_DIR}")
 
-# One new solver instantiation per bench_scaling_*_N.cpp, so that they compile in parallel.
 add_executable(eacik_bench bench_kinematics.cpp bench_solvers.cpp bench_solve_only.cpp
-                           bench_scaling.cpp bench_scaling_eacik_4.cpp bench_scaling_eacik_16.cpp
-                           bench_scaling_znn_4.cpp bench_scaling_znn_16.cpp)
+                           bench_scaling.cpp)
 target_link_libraries(eacik_bench PRIVATE eacik_bench_common eacik_warnings benchmark::benchmark_main)
+
+# Fixed-size scaling: bench_scaling_fixed.cpp compiled once per solver and arm length, each a new
+# solver instantiation of about 40-80 s of compilation (na = 8 is precompiled, bench_scaling.cpp).
+# The default build has EAC-IK and ZNN at na = 4 and 16; EACIK_BENCH_ALL_SIZES (scripts/bench.sh
+# turns it on) adds na = 6 and 12 and DLS, eight more.
+option(EACIK_BENCH_ALL_SIZES "Fixed-size scaling benchmarks at every arm length, DLS included" OFF)
+set(eacik_scaling_fixed EacIk:EacIk:4 EacIk:EacIk:16 ZnnIk:Znn:4 ZnnIk:Znn:16)
+if(EACIK_BENCH_ALL_SIZES)
+  list(APPEND eacik_scaling_fixed EacIk:EacIk:6 EacIk:EacIk:12 ZnnIk:Znn:6 ZnnIk:Znn:12
+       DlsIk:Dls:4 DlsIk:Dls:6 DlsIk:Dls:12 DlsIk:Dls:16)
+endif()
+foreach(entry IN LISTS eacik_scaling_fixed)
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 solver)
+  list(GET parts 1 name)
+  list(GET parts 2 na)
+  set(object eacik_bench_scaling_${name}_${na})
+  # An object library: its benchmarks register themselves at static initialization, which a
+  # static archive's unreferenced members would not do.
+  add_library(${object} OBJECT bench_scaling_fixed.cpp)
+  target_compile_definitions(${object} PRIVATE EACIK_SCALING_SOLVER=${solver}
+                             EACIK_SCALING_NAME="${name}" EACIK_SCALING_NA=${na})
+  target_link_libraries(${object} PRIVATE eacik_bench_common eacik_warnings benchmark::benchmark)
+  target_sources(eacik_bench PRIVATE $<TARGET_OBJECTS:${object}>)
+endforeach()
 if(orocos_kdl_FOUND)
   target_sources(eacik_bench PRIVATE bench_kdl.cpp)
   target_include_directories(eacik_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -7,7 +7,7 @@
 
 namespace eacik_bench {
 
-/// EAC-IK or stacked ZNN (paper parameters) stepping along chain_scenario(na).
+/// EAC-IK, stacked ZNN or stacked DLS (paper parameters) stepping along chain_scenario(na).
 template <typename Solver>
 void scaling_step(benchmark::State& state, int na) {
   PathRunner<Solver> run(chain_scenario(na), eacik::SolverParams::paper());

@@ -79,11 +79,13 @@ def main():
     out += ["", "## Targets (ratios judged on the paired run where there is one, else on CPU time)",
             "", "| quantity | real time | CPU time | paired | callgrind Ir | target | holds |",
             "|---|---:|---:|---:|---:|---:|---|"]
+    show = lambda v: "-" if v != v else f"{v:.2f}"
     for q, vr, vc, vp, vi, tgt, ok in rows:
-        show = lambda v: "-" if v != v else f"{v:.2f}"
         judged = vp if vp == vp else vc
-        out.append(f"| {q} | {vr:.2f} | {vc:.2f} | {show(vp)} | {show(vi)} | {tgt} | "
-                   f"{'yes' if ok(judged) else '**no**'} |")
+        # A run filtered to other benchmarks has no figure to judge: say so, not "no".
+        verdict = "not measured" if judged != judged else ("yes" if ok(judged) else "**no**")
+        out.append(f"| {q} | {show(vr)} | {show(vc)} | {show(vp)} | {show(vi)} | {tgt} | "
+                   f"{verdict} |")
     paired = [(n, e) for n, e in med.items() if n.startswith("BM_Paired/")]
     if paired:
         out += ["", "## Paired runs (the two workloads timed in alternation, blocks of 100 calls)",
@@ -127,10 +129,12 @@ def main():
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         styles = {"dynamic": "-o", "fixed": "--s"}
+        labels = {"EacIk": "EAC-IK", "Znn": "ZNN stacked", "Dls": "DLS stacked"}
+        colors = {"EacIk": "C0", "Znn": "C1", "Dls": "C2"}
         for (method, kind), v in sorted(scaling.items()):
             n = sorted(v)
-            ax.plot(n, [v[k] / 1e3 for k in n], styles[kind],
-                    label=f"{'EAC-IK' if method == 'EacIk' else 'ZNN stacked'}, {kind} size")
+            ax.plot(n, [v[k] / 1e3 for k in n], styles[kind], color=colors.get(method),
+                    label=f"{labels.get(method, method)}, {kind} size")
         ax.set_xlabel("joints per arm (na), 3-joint torso")
         ax.set_ylabel("median time per step [us]")
         ax.set_xticks(sizes)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the benchmarks (Release), runs them (5 repetitions, medians) and callgrind, and writes
 # results/bench/latest.{json,md} (and callgrind.*). See docs/performance.md.
-#   BUILD_DIR=build  JOBS=1  CALLGRIND=1  CALLGRIND_STEPS=2000  PLOT=docs/img/scaling.png
+#   BUILD_DIR=build  JOBS=1  ALL_SIZES=1  CALLGRIND=1  CALLGRIND_STEPS=2000
+#   PLOT=docs/img/scaling.png
 #   scripts/bench.sh [extra Google Benchmark flags, e.g. --benchmark_filter=EacIk]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,8 +11,13 @@ jobs=${JOBS:-1}
 out=results/bench
 mkdir -p "$out"
 
+# ALL_SIZES=1 (default): the fixed-size scaling benchmarks at every arm length, DLS included
+# (EACIK_BENCH_ALL_SIZES, eight more solver instantiations; the option stays in the cache).
+all_sizes=$([ "${ALL_SIZES:-1}" != 0 ] && echo ON || echo OFF)
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DEACIK_BENCH_ALL_SIZES="$all_sizes"
+else
+  cmake -S . -B "$build" -DEACIK_BENCH_ALL_SIZES="$all_sizes" > /dev/null
 fi
 type=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt")
 if [ "$type" != "Release" ]; then

@@ -1,0 +1,23 @@
+// Scaling: one fixed-size solver instantiation, arms of EACIK_SCALING_NA joints. The build
+// compiles this file once per (solver, size), each in its own object, so that the
+// instantiations compile in parallel (bench/CMakeLists.txt).
+//   EACIK_SCALING_SOLVER: EacIk, ZnnIk or DlsIk;  EACIK_SCALING_NAME: its benchmark name
+//   (BM_Scaling<NAME>/fixed/<NA>);  EACIK_SCALING_NA: joints per arm.
+#include "bench_scaling.hpp"
+
+#include <string>
+
+#if !defined(EACIK_SCALING_SOLVER) || !defined(EACIK_SCALING_NAME) || !defined(EACIK_SCALING_NA)
+#error "bench_scaling_fixed.cpp: define EACIK_SCALING_SOLVER, EACIK_SCALING_NAME, EACIK_SCALING_NA"
+#endif
+
+namespace {
+
+void BM_ScalingFixed(benchmark::State& s) {
+  eacik_bench::scaling_step<eacik::EACIK_SCALING_SOLVER<3, EACIK_SCALING_NA>>(s, EACIK_SCALING_NA);
+}
+BENCHMARK(BM_ScalingFixed)
+    ->Name(std::string("BM_Scaling") + EACIK_SCALING_NAME + "/fixed/" +
+           std::to_string(EACIK_SCALING_NA));
+
+}  // namespace
