@@ -13,7 +13,7 @@ add_executable(eacik_bench bench_kinematics.cpp bench_solvers.cpp bench_solve_on
 target_link_libraries(eacik_bench PRIVATE eacik_bench_common eacik_warnings benchmark::benchmark_main)
 
 # Fixed-size scaling: bench_scaling_fixed.cpp compiled once per solver and arm length, each a new
-# solver instantiation of about 40-80 s of compilation (na = 8 is precompiled, bench_scaling.cpp).
+# solver instantiation of 28-43 s of compilation (docs/reliability.md; na = 8 is precompiled).
 # The default build has EAC-IK and ZNN at na = 4 and 16; EACIK_BENCH_ALL_SIZES (scripts/bench.sh
 # turns it on) adds na = 6 and 12 and DLS, eight more.
 option(EACIK_BENCH_ALL_SIZES "Fixed-size scaling benchmarks at every arm length, DLS included" OFF)
