@@ -8,7 +8,8 @@
 # Environment:
 #   EACIK_FUZZ_WORKDIR  keep the scratch corpus there and reuse it on the next run (default: a
 #                       fresh mktemp directory, deleted after a clean run or when the script is
-#                       stopped by SIGTERM or SIGINT; kept with the reproducers after a finding)
+#                       stopped by SIGTERM, SIGINT or SIGHUP; kept with the reproducers after a
+#                       finding, also when a signal comes after it)
 #
 # Exits non-zero when the build fails or libFuzzer reports a crash, leak, timeout, out-of-memory
 # or sanitizer error; the reproducer is left in the work directory's artifacts/.
@@ -40,12 +41,25 @@ if [[ -n "${EACIK_FUZZ_WORKDIR:-}" ]]; then
   mkdir -p "${work}"
   keep=1
 else
+  # Stopped from outside (scripts/test.sh stops it when a later stage fails): the scratch
+  # directory goes, unless libFuzzer had already left a reproducer there (bash runs the trap only
+  # once its child has ended, which may have been a crash): that is kept, and the exit status
+  # says so. The traps come first, so that no signal leaves a directory behind.
+  work=""
+  on_signal() {
+    if [[ -n "${work}" && -n "$(ls -A "${work}/artifacts" 2> /dev/null)" ]]; then
+      echo "FAILED: stopped by a signal after a finding; reproducers in ${work}/artifacts:" >&2
+      ls -l "${work}/artifacts" >&2
+      exit 1
+    fi
+    if [[ -n "${work}" ]]; then rm -rf "${work}"; fi
+    exit "$1"
+  }
+  trap 'on_signal 129' HUP
+  trap 'on_signal 130' INT
+  trap 'on_signal 143' TERM
   work="$(mktemp -d "${TMPDIR:-/tmp}/eacik-fuzz.XXXXXX")"
   keep=0
-  # Stopped from outside (scripts/test.sh stops it when a later stage fails): the run found
-  # nothing yet, so its scratch directory goes too.
-  trap 'rm -rf "${work}"; exit 143' TERM
-  trap 'rm -rf "${work}"; exit 130' INT
 fi
 corpus="${work}/corpus"
 artifacts="${work}/artifacts"

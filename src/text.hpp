@@ -1,8 +1,9 @@
 // Message helpers for the compiled parts (internal, not installed).
 #pragma once
 
-#include <sstream>
 #include <string>
+
+#include "eacik/errors.hpp"
 
 namespace eacik {
 namespace detail {
@@ -12,12 +13,9 @@ inline std::string quoted(const std::string& s) {
   return "'" + s + "'";
 }
 
-/// A number with enough digits to tell values apart in a message.
+/// A number with every digit it needs to tell it apart from its neighbours (detail::round_trip).
 inline std::string number(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
+  return round_trip(v);
 }
 
 }  // namespace detail

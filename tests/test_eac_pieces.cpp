@@ -3,6 +3,7 @@
 // parameter validation.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -487,6 +488,9 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
   expect_invalid(with([](auto& p) { p.dt = 0; }), "dt = 0");
   expect_invalid(with([](auto& p) { p.dt = -1e-3; }), "dt = -0.001");
   expect_invalid(with([](auto& p) { p.dt = 10; }), "dt = 10");
+  // One rounding above 1 s, not "dt = 1: must be at most 1 s" (ten digits were printed).
+  expect_invalid(with([](auto& p) { p.dt = std::nextafter(1.0, 2.0); }),
+                 "dt = 1.0000000000000002: must be at most 1 s");
   expect_invalid(with([](auto& p) { p.gamma = std::nan(""); }), "gamma = nan");
   expect_invalid(with([](auto& p) { p.substeps = 0; }), "substeps = 0");
   expect_invalid(with([](auto& p) { p.max_substeps = 8; }), "max_substeps = 8");

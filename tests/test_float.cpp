@@ -55,17 +55,38 @@ TEST(FloatSolver, StaticSolveReachesItsDefaultTolerance) {
   const auto r = eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0));
   EXPECT_LT((tl.position - l.position).norm(), 1e-5);
   EXPECT_LT((tr.position - r.position).norm(), 1e-5);
+  EXPECT_LT(Eigen::AngleAxisd(tl.rotation.transpose() * l.rotation).angle(), 1e-5);
+  EXPECT_LT(Eigen::AngleAxisd(tr.rotation.transpose() * r.rotation).angle(), 1e-5);
 
   // A tolerance float cannot resolve: no success claimed, and the message says so with figures.
   Start t = section4_start();
   const auto tight =
       ik.solve_static(t.qb, t.left, t.right, t.q1, t.q2, eacik::StaticSolveOptions{});
   EXPECT_FALSE(tight.converged);
-  EXPECT_NE(tight.message.find("within 64 rounding units of float"), std::string::npos)
+  EXPECT_NE(tight.message.find("within 16 rounding units of float"), std::string::npos)
       << tight.message;
   EXPECT_NE(tight.message.find("tolerance 1e-10"), std::string::npos) << tight.message;
   EXPECT_EQ(tight.message.find("out of reach"), std::string::npos) << tight.message;
   EXPECT_EQ(tight.message.find("0.000000"), std::string::npos) << tight.message;
+}
+
+// Errors above float's rounding floor (16 rounding units) are not blamed on rounding: a 4 um miss
+// with no iteration left, below the 64 rounding units (7.6e-6) that the message once tested.
+TEST(FloatSolver, StaticSolveMissAboveTheRoundingFloorIsNotBlamedOnRounding) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  const FloatEac ik(robot.model, robot.topo, SolverParams::recommended());
+  Start s = section4_start();
+  ASSERT_TRUE(ik.solve_static(s.qb, s.left, s.right, s.q1, s.q2).converged);
+  auto options = eacik::StaticSolveOptions::defaults<float>();
+  options.max_iterations = 0;
+  auto right = s.right;
+  right.position.x() += 4e-6f;
+  const auto miss = ik.solve_static(s.qb, s.left, right, s.q1, s.q2, options);
+  EXPECT_FALSE(miss.converged);
+  EXPECT_GT(miss.error[1], 2 * options.tolerance);
+  EXPECT_LT(miss.error[1], 64 * double(std::numeric_limits<float>::epsilon()));
+  EXPECT_EQ(miss.message.find("rounding"), std::string::npos) << miss.message;
+  EXPECT_NE(miss.message.find("max_iterations too small"), std::string::npos) << miss.message;
 }
 
 // Along the Section 4 path, float tracks as double does. The paper's parameters run its arms into

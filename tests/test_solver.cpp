@@ -465,7 +465,7 @@ TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
     q2 = posture.tail<8>();
     const auto below = ik.solve_static(qb, l, r, q1, q2, tight);
     EXPECT_FALSE(below.converged);
-    EXPECT_NE(below.message.find("within 64 rounding units of double"), std::string::npos)
+    EXPECT_NE(below.message.find("within 16 rounding units of double"), std::string::npos)
         << below.message;
     EXPECT_EQ(below.message.find("out of reach"), std::string::npos) << below.message;
   }

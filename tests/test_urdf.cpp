@@ -1,8 +1,12 @@
 // URDF loading: the shipped model, fixed-joint folding, and every rejected model by name.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <locale>
 #include <sstream>
 
 #include <urdf_parser/urdf_parser.h>
@@ -264,8 +268,44 @@ TEST(Model, HandAssembledModelsAreChecked) {
                  "non-positive velocity limit -1e-09");
   expect_refused([](auto& j, auto&, auto&) { j[0].lower = 1.0000001; },
                  "invalid range [1.0000001, 1]");
+  // One rounding above the upper limit, not "[1, 1]" (ten digits were printed).
+  expect_refused([](auto& j, auto&, auto&) { j[0].lower = std::nextafter(1.0, 2.0); },
+                 "invalid range [1.0000000000000002, 1]");
   expect_refused([](auto&, auto& l, auto&) { l[2].parent_link = "ghost"; }, "'ghost'");
   expect_refused([](auto&, auto&, auto& root) { root = "nowhere"; }, "'nowhere'");
+}
+
+namespace {
+// A locale whose decimal point is a comma and which groups thousands, as some users' are.
+struct CommaNumpunct : std::numpunct<char> {
+  char do_decimal_point() const override { return ','; }
+  char do_thousands_sep() const override { return '.'; }
+  std::string do_grouping() const override { return "\3"; }
+};
+}  // namespace
+
+// Numbers in messages: ten digits where they suffice, every digit where they do not, and a point
+// whatever the global locale.
+TEST(Messages, NumbersReadBackWhateverTheLocale) {
+  using eacik::detail::round_trip;
+  const std::locale before =
+      std::locale::global(std::locale(std::locale::classic(), new CommaNumpunct));
+  std::ostringstream plain;
+  plain << 1234.5;
+  EXPECT_EQ(plain.str(), "1.234,5");  // the global locale is in force
+  EXPECT_EQ(round_trip(1234.5), "1234.5");
+  EXPECT_EQ(round_trip(0.1), "0.1");
+  EXPECT_EQ(round_trip(150), "150");
+  EXPECT_EQ(round_trip(1e8), "100000000");
+  EXPECT_EQ(round_trip(-1e-9), "-1e-09");
+  EXPECT_EQ(round_trip(std::nextafter(1.0, 2.0)), "1.0000000000000002");
+  EXPECT_EQ(round_trip(M_PI), "3.141592653589793");
+  EXPECT_EQ(round_trip(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(round_trip(-std::numeric_limits<double>::infinity()), "-inf");
+  for (const double v : {M_PI / 2, 1e-300, 4.9e-324, 1.7976931348623157e308, 0.3, 2.0 / 3}) {
+    EXPECT_EQ(std::strtod(round_trip(v).c_str(), nullptr), v) << round_trip(v);
+  }
+  std::locale::global(before);
 }
 
 TEST(Urdf, RejectsRevoluteWithoutLimits) {

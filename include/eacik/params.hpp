@@ -251,10 +251,8 @@ struct SolverParams {
 
  private:
   [[noreturn]] static void fail(const char* name, double value, const char* why) {
-    std::ostringstream os;
-    os.precision(10);
-    os << "SolverParams::" << name << " = " << value << ": " << why;
-    throw ParameterError(os.str());
+    throw ParameterError("SolverParams::" + std::string(name) + " = " + detail::round_trip(value) +
+                         ": " + why);
   }
 };
 

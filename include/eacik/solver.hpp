@@ -109,13 +109,16 @@ struct StaticSolveOptions {
   double damping = 1e-4;     ///< damping of the per-arm least-squares step [-]
   double max_step = 0.2;     ///< largest joint change per iteration [rad] or [m]
 
-  /// The options a solver in Scalar uses by default: a tolerance of 1e-10, or 16 rounding units
-  /// of a coarser Scalar (1.9e-6 in float, whose rounding leaves Newton's error near 1e-7 on a
-  /// robot of a metre's reach, so that 1e-10 is never reached).
+  /// Rounding units of Scalar below which solve_static() does not ask its errors to go [-].
+  static constexpr double kRoundingUnits = 16;
+
+  /// The options a solver in Scalar uses by default: a tolerance of 1e-10, or kRoundingUnits
+  /// rounding units of a coarser Scalar (1.9e-6 in float, whose rounding leaves Newton's error
+  /// near 1e-7 on a robot of a metre's reach, so that 1e-10 is never reached).
   template <typename Scalar>
   static StaticSolveOptions defaults() {
     StaticSolveOptions o;
-    o.tolerance = std::max(1e-10, 16 * double(Eigen::NumTraits<Scalar>::epsilon()));
+    o.tolerance = std::max(1e-10, kRoundingUnits * double(Eigen::NumTraits<Scalar>::epsilon()));
     return o;
   }
 };
@@ -1024,11 +1027,10 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
   }
   // Options a NaN or a negative count would turn into a false success or a misleading message.
   const auto bad_option = [&](const char* name, double value) {
-    std::ostringstream why;
-    why << "solve_static: options." << name << " = " << value
-        << " is invalid (tolerance and damping: finite, >= 0; max_step: finite, > 0; "
-           "max_iterations: >= 0)";
-    result.message = why.str();
+    result.message = "solve_static: options." + std::string(name) + " = " +
+                     detail::round_trip(value) +
+                     " is invalid (tolerance and damping: finite, >= 0; max_step: finite, > 0; "
+                     "max_iterations: >= 0)";
     return result;
   };
   if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance)) {
@@ -1086,23 +1088,30 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
       return result;
     }
   }
-  std::ostringstream why;
-  why << "solve_static: did not converge in " << options.max_iterations
-      << " iterations (left error " << result.error[0] << ", right error " << result.error[1]
-      << ", tolerance " << options.tolerance << "): ";
-  // Errors left at the Scalar's rounding are not a reach problem: say what is.
-  const double rounding = 64 * double(Eigen::NumTraits<Scalar>::epsilon());
-  if (std::max(result.error[0], result.error[1]) <= rounding) {
+  // Every digit: an error a rounding above the tolerance must not read as equal to it.
+  std::string why = "solve_static: did not converge in " + std::to_string(options.max_iterations) +
+                    " iterations (left error " + detail::round_trip(result.error[0]) +
+                    ", right error " + detail::round_trip(result.error[1]) + ", tolerance " +
+                    detail::round_trip(options.tolerance) + "): ";
+  // Errors left at the Scalar's rounding, against a tolerance below it, are not a reach problem:
+  // say what is. (Errors above that floor are, or too few iterations, whatever the tolerance.)
+  const double rounding_floor =
+      StaticSolveOptions::kRoundingUnits * double(Eigen::NumTraits<Scalar>::epsilon());
+  if (options.tolerance < rounding_floor &&
+      std::max(result.error[0], result.error[1]) <= rounding_floor) {
     const char* scalar = std::is_same_v<Scalar, float>    ? "float"
                          : std::is_same_v<Scalar, double> ? "double"
                                                           : "Scalar";
-    why << "both errors are within 64 rounding units of " << scalar
-        << ", so the tolerance is below what it resolves here (StaticSolveOptions::defaults<"
-        << scalar << ">() has " << StaticSolveOptions::defaults<Scalar>().tolerance << ")";
+    why += "both errors are within " + detail::round_trip(StaticSolveOptions::kRoundingUnits) +
+           " rounding units of " + scalar + " (" + detail::round_trip(rounding_floor) +
+           "), where rounding, not reach, stops them; ask for at least that "
+           "(StaticSolveOptions::defaults<" +
+           scalar + ">() has " +
+           detail::round_trip(StaticSolveOptions::defaults<Scalar>().tolerance) + ")";
   } else {
-    why << "pose out of reach, or blocked by joint limits";
+    why += "pose out of reach, blocked by joint limits, or max_iterations too small";
   }
-  result.message = why.str();
+  result.message = why;
   return result;
 }
 
