@@ -47,12 +47,12 @@ Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
       throw ModelError(who + " has a non-finite placement");
     }
     if (std::isnan(j.lower) || std::isnan(j.upper) || j.lower > j.upper) {
-      throw ModelError(who + " has an invalid range [" + detail::number(j.lower) + ", " +
-                       detail::number(j.upper) + "]");
+      throw ModelError(who + " has an invalid range [" + detail::round_trip(j.lower) + ", " +
+                       detail::round_trip(j.upper) + "]");
     }
     if (!(j.velocity_limit > 0.0)) {
       throw ModelError(who + " has a non-positive velocity limit " +
-                       detail::number(j.velocity_limit));
+                       detail::round_trip(j.velocity_limit));
     }
   }
   if (find_link(root_link_) < 0) {

@@ -10,8 +10,8 @@
 namespace eacik {
 namespace {
 
-using detail::number;
 using detail::quoted;
+using detail::round_trip;
 
 // Links from `base` down to `tip`, both included; empty when `tip` does not descend from `base`.
 std::vector<std::string> link_chain(const Model& model, const std::string& base,
@@ -43,7 +43,7 @@ void check_chain_joint(const Model& model, int index, const std::string& chain) 
   }
   if ((j.type == JointType::Revolute || j.type == JointType::Prismatic) && !(j.lower < j.upper)) {
     throw ModelError("joint " + quoted(j.name) + " on the " + chain + " has an empty range [" +
-                     number(j.lower) + ", " + number(j.upper) +
+                     round_trip(j.lower) + ", " + round_trip(j.upper) +
                      "] (a <limit> without lower and upper reads as [0, 0]): give it a range, "
                      "or lock it");
   }
@@ -125,8 +125,9 @@ DualArmTopology make_dual_arm_topology(const Model& model, const std::string& ba
                        ": only a revolute, continuous or prismatic joint can be locked at a value");
     }
     if (!std::isfinite(value) || value < j.lower || value > j.upper) {
-      throw ModelError("locked joint " + quoted(name) + " position " + number(value) +
-                       " is outside its limits [" + number(j.lower) + ", " + number(j.upper) + "]");
+      throw ModelError("locked joint " + quoted(name) + " position " + round_trip(value) +
+                       " is outside its limits [" + round_trip(j.lower) + ", " +
+                       round_trip(j.upper) + "]");
     }
     topo.locked[index] = value;
   }

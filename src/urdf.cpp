@@ -60,8 +60,8 @@ FrameTransform<double> to_transform(const urdf::Pose& pose) {
   return t;
 }
 
-using detail::number;
 using detail::quoted;
+using detail::round_trip;
 
 // Per-joint checks that urdfdom does not make; they apply to every joint of the tree.
 void check_joint(const urdf::Joint& j) {
@@ -76,18 +76,18 @@ void check_joint(const urdf::Joint& j) {
     throw ModelError(who + " has an unknown type");
   }
   if (j.limits && !(j.limits->velocity > 0.0)) {
-    throw ModelError(who + " has a non-positive velocity limit " + number(j.limits->velocity));
+    throw ModelError(who + " has a non-positive velocity limit " + round_trip(j.limits->velocity));
   }
   if (j.limits && !(j.limits->effort >= 0.0)) {
     throw ModelError(who + " has a negative or non-finite effort limit " +
-                     number(j.limits->effort));
+                     round_trip(j.limits->effort));
   }
   if (j.type == urdf::Joint::FLOATING) return;
   const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
   const double norm = axis.stableNorm();  // stable: a 1e155 component must not overflow
   if (!axis.allFinite() || !std::isfinite(norm) || norm < 1e-9) {
-    throw ModelError(who + " has a zero or non-finite axis (" + number(axis.x()) + " " +
-                     number(axis.y()) + " " + number(axis.z()) +
+    throw ModelError(who + " has a zero or non-finite axis (" + round_trip(axis.x()) + " " +
+                     round_trip(axis.y()) + " " + round_trip(axis.z()) +
                      "): an axis needs a finite direction of length 1e-9 or more");
   }
   if (j.type == urdf::Joint::PLANAR) return;
@@ -95,16 +95,16 @@ void check_joint(const urdf::Joint& j) {
     const double lo = j.limits->lower, hi = j.limits->upper, v = j.limits->velocity;
     if (j.type != urdf::Joint::CONTINUOUS) {
       if (!std::isfinite(lo) || !std::isfinite(hi)) {
-        throw ModelError(who + " has a non-finite position limit [" + number(lo) + ", " +
-                         number(hi) + "]");
+        throw ModelError(who + " has a non-finite position limit [" + round_trip(lo) + ", " +
+                         round_trip(hi) + "]");
       }
       if (lo > hi) {
-        throw ModelError(who + " has its lower limit " + number(lo) + " above its upper limit " +
-                         number(hi));
+        throw ModelError(who + " has its lower limit " + round_trip(lo) +
+                         " above its upper limit " + round_trip(hi));
       }
     }
     if (!(v > 0.0)) {
-      throw ModelError(who + " has a non-positive velocity limit " + number(v));
+      throw ModelError(who + " has a non-positive velocity limit " + round_trip(v));
     }
   } else if (j.type != urdf::Joint::CONTINUOUS) {
     throw ModelError(who + " has no <limit> element");

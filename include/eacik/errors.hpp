@@ -1,4 +1,5 @@
-// Exceptions thrown while building models, topologies and solvers (never in the control loop).
+// Exceptions thrown while building models, topologies and solvers (never in the control loop),
+// and the format of the numbers in their messages.
 #pragma once
 
 #include <cmath>
