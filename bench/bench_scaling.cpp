@@ -1,54 +1,26 @@
-// Scaling, run-time sizes (Eigen::Dynamic) for every arm length, and fixed sizes for na = 8 (the
-// precompiled instantiations; the other fixed sizes are bench_scaling_fixed.cpp, compiled once
-// per solver and size).
+// Scaling, run-time sizes (Eigen::Dynamic, precompiled) for every arm length. The fixed sizes are
+// bench_scaling_fixed.cpp, compiled once per solver and size.
+#include <cstdint>
+#include <vector>
+
 #include "bench_scaling.hpp"
 
 namespace {
 
-void BM_ScalingEacIk_dynamic(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::DynamicEacIk>(s, static_cast<int>(s.range(0)));
-}
-void BM_ScalingZnn_dynamic(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>>(
-      s, static_cast<int>(s.range(0)));
-}
-void BM_ScalingDls_dynamic(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>>(
-      s, static_cast<int>(s.range(0)));
-}
-void BM_ScalingEacIk_fixed8(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::EacIk<3, 8>>(s, 8);
-}
-void BM_ScalingZnn_fixed8(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::ZnnIk<3, 8>>(s, 8);
-}
-void BM_ScalingDls_fixed8(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::DlsIk<3, 8>>(s, 8);
+template <typename Solver>
+void BM_ScalingDynamic(benchmark::State& s) {
+  eacik_bench::scaling_step<Solver>(s, static_cast<int>(s.range(0)));
 }
 
-BENCHMARK(BM_ScalingEacIk_dynamic)
+const std::vector<int64_t> kArmLengths{4, 6, 8, 12, 16};
+BENCHMARK_TEMPLATE(BM_ScalingDynamic, eacik::DynamicEacIk)
     ->Name("BM_ScalingEacIk/dynamic")
-    ->Arg(4)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(12)
-    ->Arg(16);
-BENCHMARK(BM_ScalingZnn_dynamic)
+    ->ArgsProduct({kArmLengths});
+BENCHMARK_TEMPLATE(BM_ScalingDynamic, eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>)
     ->Name("BM_ScalingZnn/dynamic")
-    ->Arg(4)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(12)
-    ->Arg(16);
-BENCHMARK(BM_ScalingDls_dynamic)
+    ->ArgsProduct({kArmLengths});
+BENCHMARK_TEMPLATE(BM_ScalingDynamic, eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>)
     ->Name("BM_ScalingDls/dynamic")
-    ->Arg(4)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(12)
-    ->Arg(16);
-BENCHMARK(BM_ScalingEacIk_fixed8)->Name("BM_ScalingEacIk/fixed/8");
-BENCHMARK(BM_ScalingZnn_fixed8)->Name("BM_ScalingZnn/fixed/8");
-BENCHMARK(BM_ScalingDls_fixed8)->Name("BM_ScalingDls/fixed/8");
+    ->ArgsProduct({kArmLengths});
 
 }  // namespace

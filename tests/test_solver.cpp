@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -511,16 +512,18 @@ TEST(SolverPosture, TargetsOutsideTheLimitsAreRefusedByName) {
     ik.reset(q1, q2);
     ADD_FAILURE() << "expected ParameterError";
   } catch (const eacik::ParameterError& e) {
-    std::ostringstream value, limit;
-    value.precision(17);
-    limit.precision(17);
-    value << q1[3];
-    limit << ik.upper_limit()[3];
-    ASSERT_NE(value.str(), limit.str());
-    EXPECT_NE(std::string(e.what()).find("position " + value.str() + " is not finite"),
-              std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find(", " + limit.str() + "]"), std::string::npos) << e.what();
+    // The two figures printed read back as the position and the limit, and differ.
+    const std::string what = e.what();
+    const std::size_t at = what.find("position "), end = what.find(" is not finite");
+    const std::size_t comma = what.rfind(", "), close = what.rfind(']');
+    ASSERT_TRUE(at != std::string::npos && end != std::string::npos && comma != std::string::npos &&
+                close != std::string::npos)
+        << what;
+    const std::string value = what.substr(at + 9, end - at - 9);
+    const std::string limit = what.substr(comma + 2, close - comma - 2);
+    EXPECT_NE(value, limit) << what;
+    EXPECT_EQ(std::strtod(value.c_str(), nullptr), q1[3]) << what;
+    EXPECT_EQ(std::strtod(limit.c_str(), nullptr), ik.upper_limit()[3]) << what;
   }
   eacik::DynamicEacIk dyn(robot.model, robot.topo);
   try {

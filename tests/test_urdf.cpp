@@ -284,8 +284,8 @@ struct CommaNumpunct : std::numpunct<char> {
 };
 }  // namespace
 
-// Numbers in messages: ten digits where they suffice, every digit where they do not, and a point
-// whatever the global locale.
+// Numbers in messages: the digits the type always keeps (15 for double, 6 for float) where they
+// suffice, every digit where they do not, and a point whatever the global locale.
 TEST(Messages, NumbersReadBackWhateverTheLocale) {
   using eacik::detail::round_trip;
   const std::locale before =
@@ -295,7 +295,9 @@ TEST(Messages, NumbersReadBackWhateverTheLocale) {
   EXPECT_EQ(plain.str(), "1.234,5");  // the global locale is in force
   EXPECT_EQ(round_trip(1234.5), "1234.5");
   EXPECT_EQ(round_trip(0.1), "0.1");
-  EXPECT_EQ(round_trip(150), "150");
+  EXPECT_EQ(round_trip(150.0), "150");
+  EXPECT_EQ(round_trip(1e12), "1000000000000");
+  EXPECT_EQ(round_trip(1e16), "1e+16");
   EXPECT_EQ(round_trip(1e8), "100000000");
   EXPECT_EQ(round_trip(-1e-9), "-1e-09");
   EXPECT_EQ(round_trip(std::nextafter(1.0, 2.0)), "1.0000000000000002");
@@ -304,6 +306,12 @@ TEST(Messages, NumbersReadBackWhateverTheLocale) {
   EXPECT_EQ(round_trip(-std::numeric_limits<double>::infinity()), "-inf");
   for (const double v : {M_PI / 2, 1e-300, 4.9e-324, 1.7976931348623157e308, 0.3, 2.0 / 3}) {
     EXPECT_EQ(std::strtod(round_trip(v).c_str(), nullptr), v) << round_trip(v);
+  }
+  // A float keeps its own digits: 0.1f is 0.1, not the double 0.100000001490116.
+  EXPECT_EQ(round_trip(0.1f), "0.1");
+  EXPECT_EQ(round_trip(std::nextafter(1.0f, 2.0f)), "1.0000001");
+  for (const float v : {float(M_PI), 1e-40f, 3.4028235e38f, 0.3f, 2.0f / 3}) {
+    EXPECT_EQ(std::strtof(round_trip(v).c_str(), nullptr), v) << round_trip(v);
   }
   std::locale::global(before);
 }

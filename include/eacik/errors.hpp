@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <locale>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace eacik {
 
@@ -26,19 +28,44 @@ class ParameterError : public std::invalid_argument {
 
 namespace detail {
 
-/// v for a message: 10 significant digits, or as many more (at most 17) as it takes to read back
-/// as v, with a point whatever the locale. Values a rounding apart print apart
-/// ("1.0000000000000002" against "1"), and 0.1 still prints as 0.1, 150 as 150.
-inline std::string round_trip(double v) {
+/// A stream for a message's rounded figures: `precision` significant digits, and a point
+/// whatever the global locale (as round_trip()).
+inline std::ostringstream message_stream(int precision) {
   std::ostringstream os;
   os.imbue(std::locale::classic());
-  for (int digits = 10; digits <= 17; ++digits) {
+  os.precision(precision);
+  return os;
+}
+
+/// s read as a T, rounded once (strtof for float: through double it could round twice).
+template <typename T>
+T read_as(const std::string& s) {
+  if constexpr (std::is_same_v<T, float>) {
+    return std::strtof(s.c_str(), nullptr);
+  } else if constexpr (std::is_same_v<T, double>) {
+    return std::strtod(s.c_str(), nullptr);
+  } else {
+    return T(std::strtold(s.c_str(), nullptr));
+  }
+}
+
+/// v for a message: the significant digits T always keeps (15 for double, 6 for float), or as
+/// many more (up to max_digits10) as it takes to read back as the same T, with a point whatever
+/// the locale. Values a rounding apart print apart ("1.0000000000000002" against "1"), and 0.1
+/// still prints as 0.1, 150 as 150 (the trailing zeros are dropped).
+template <typename T = double>
+std::string round_trip(T v) {
+  static_assert(std::is_floating_point_v<T>, "round_trip: a floating-point value");
+  std::ostringstream os;
+  os.imbue(std::locale::classic());
+  for (int digits = std::numeric_limits<T>::digits10;
+       digits <= std::numeric_limits<T>::max_digits10; ++digits) {
     os.str("");
     os.precision(digits);
     os << v;
-    // strtod follows the C locale's decimal point: where that is not '.', the loop ends at 17
-    // digits, which always read back.
-    if (!std::isfinite(v) || std::strtod(os.str().c_str(), nullptr) == v) break;
+    // strto* follow the C locale's decimal point: where that is not '.', the loop ends at
+    // max_digits10, which always reads back.
+    if (!std::isfinite(v) || read_as<T>(os.str()) == v) break;
   }
   return os.str();
 }

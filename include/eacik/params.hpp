@@ -162,8 +162,7 @@ struct SolverParams {
     if (const double e =
             CommandShaper<double>(shaper_damping, shaper_frequency, dt).discretization_error();
         !(e <= 1e-6)) {
-      std::ostringstream why;
-      why.precision(3);
+      std::ostringstream why = detail::message_stream(3);
       why << "with shaper_damping = " << shaper_damping << " and dt = " << dt
           << ", the shaper's discretization is off by " << e
           << " (more than 1e-6); keep shaper_frequency * dt well below 1e3";
@@ -180,8 +179,7 @@ struct SolverParams {
       const bool abm = integrator == Integrator::AdamsBashforthMoulton;
       const double bound = abm ? kAbmStability : kEulerStability;
       if (!(kh < bound)) {
-        std::ostringstream why;
-        why.precision(4);
+        std::ostringstream why = detail::message_stream(4);
         why << "with dt = " << dt << " and substeps = " << substeps
             << ", gain * dt / substeps = " << kh << " is beyond the stability bound " << bound
             << " of " << (abm ? "Adams-Bashforth-Moulton" : "Euler")
@@ -201,8 +199,7 @@ struct SolverParams {
     // k dt / max_substeps >= 1.2e-4 and w_slow dt >= 1.2e-4.
     const double resolution = 1e3 * double(std::numeric_limits<Scalar>::epsilon());
     if (const double kh = gain * dt / max_substeps; !(kh >= resolution)) {
-      std::ostringstream why;
-      why.precision(4);
+      std::ostringstream why = detail::message_stream(4);
       why << "with gain = " << gain << " and max_substeps = " << max_substeps
           << ", gain * dt / max_substeps = " << kh << " is below " << resolution
           << " (1000 rounding units of the solver's scalar type): each step's decay of the "
@@ -216,8 +213,7 @@ struct SolverParams {
             ? shaper_frequency / (shaper_damping + std::sqrt(shaper_damping * shaper_damping - 1.0))
             : shaper_damping * shaper_frequency;
     if (!(slow * dt >= resolution)) {
-      std::ostringstream why;
-      why.precision(4);
+      std::ostringstream why = detail::message_stream(4);
       why << "with shaper_frequency = " << shaper_frequency
           << " and shaper_damping = " << shaper_damping << ", the shaper's slowest decay per "
           << "period (" << slow << " rad/s * dt = " << slow * dt << ") is below " << resolution

@@ -458,11 +458,10 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::require_within_limits(
     if (!std::isfinite(double(q[i])) || q[i] < lower_[i] || q[i] > upper_[i]) {
       const std::string name = i < na1_ ? kin_.arm_names(0)[i] : kin_.arm_names(1)[i - na1_];
       // Every digit: a measured position a rounding beyond its limit must not read as inside.
-      std::ostringstream why;
-      why.precision(std::numeric_limits<Scalar>::max_digits10);
-      why << caller << ": joint '" << name << "' " << what << " " << q[i]
-          << " is not finite or outside [" << lower_[i] << ", " << upper_[i] << "]";
-      throw ParameterError(why.str());
+      throw ParameterError(std::string(caller) + ": joint '" + name + "' " + what + " " +
+                           detail::round_trip<Scalar>(q[i]) + " is not finite or outside [" +
+                           detail::round_trip<Scalar>(lower_[i]) + ", " +
+                           detail::round_trip<Scalar>(upper_[i]) + "]");
     }
   }
 }
