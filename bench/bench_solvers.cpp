@@ -86,6 +86,21 @@ BENCHMARK(BM_Paired_znn_blockdiag)
     ->Name("BM_Paired/znn_blockdiag_over_eac_paper")
     ->Iterations(2000);
 
+// Percentiles of per-period times [ns] as counters (reorders `ns`).
+void time_counters(benchmark::State& state, std::vector<double>& ns) {
+  if (ns.empty()) return;
+  const auto quantile = [&](double q) {
+    const std::size_t k = std::min(ns.size() - 1, static_cast<std::size_t>(q * ns.size()));
+    std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(k), ns.end());
+    return ns[k];
+  };
+  state.counters["p50_ns"] = quantile(0.50);
+  state.counters["p99_ns"] = quantile(0.99);
+  state.counters["p999_ns"] = quantile(0.999);
+  state.counters["max_ns"] = *std::max_element(ns.begin(), ns.end());
+  state.counters["periods"] = static_cast<double>(ns.size());
+}
+
 // Each iteration runs the whole 40 s path (40 000 periods) from the static solve, timing every
 // step() with steady_clock; the counters are percentiles over all periods of all iterations
 // (the clock's own cost, ~20-30 ns, is included).
@@ -116,21 +131,34 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
     }
   }
   if (ns.empty()) return;
-  const auto quantile = [&](double q) {
-    const std::size_t k = std::min(ns.size() - 1, static_cast<std::size_t>(q * ns.size()));
-    std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(k), ns.end());
-    return ns[k];
-  };
-  state.counters["p50_ns"] = quantile(0.50);
-  state.counters["p99_ns"] = quantile(0.99);
-  state.counters["p999_ns"] = quantile(0.999);
-  state.counters["max_ns"] = *std::max_element(ns.begin(), ns.end());
-  state.counters["periods"] = static_cast<double>(ns.size());
   const double n = static_cast<double>(ns.size());
+  time_counters(state, ns);
   state.counters["substeps"] = substeps / n;
   state.counters["substepped"] = substepped / n;        // periods with more than `substeps`
   state.counters["rank_trigger"] = rank_trigger / n;    // sigma_min(N) < substep_singular
   state.counters["error_trigger"] = error_trigger / n;  // max eps > substep_error
+}
+
+// The machine's own tail, for comparison: the same timing around a fixed chain of dependent
+// floating-point operations of about a step's length (no memory, no branches that vary), as many
+// times as the worst-case benchmarks time periods. What it shows in p99.9 and the maximum is
+// interruption of the process (timer ticks, the hypervisor), not work.
+void BM_TimingReference_spin(benchmark::State& state) {
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(eacik_bench::kPathSteps) * 4);
+  double x = 1.0;
+  for (auto _ : state) {
+    for (int p = 0; p < eacik_bench::kPathSteps; ++p) {
+      benchmark::DoNotOptimize(x);  // x from memory: the chain cannot start before t0
+      const auto t0 = std::chrono::steady_clock::now();
+      // A dependent multiply and add per round: 1000 rounds take about as long as a step.
+      for (int k = 0; k < 1000; ++k) x = x * 0.9999999 + 1e-7;
+      benchmark::DoNotOptimize(x);
+      const auto t1 = std::chrono::steady_clock::now();
+      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    }
+  }
+  time_counters(state, ns);
 }
 
 void BM_EacIkWorstCase_paper(benchmark::State& s) {
@@ -145,6 +173,10 @@ BENCHMARK(BM_EacIkWorstCase_paper)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EacIkWorstCase_recommended)
     ->Name("BM_EacIkWorstCase/recommended")
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimingReference_spin)
+    ->Name("BM_TimingReference/spin")
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 

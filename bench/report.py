@@ -51,7 +51,7 @@ def main():
                f"{ctx.get('library_build_type', '?')}; eacik is Release).")
     out += ["", "| benchmark | median real time | median CPU time |", "|---|---:|---:|"]
     for name, e in med.items():
-        if name.startswith(("BM_Scaling", "BM_EacIkWorstCase", "BM_Paired")):
+        if name.startswith(("BM_Scaling", "BM_EacIkWorstCase", "BM_TimingReference", "BM_Paired")):
             continue
         out.append(f"| `{name}` | {fmt(e['real'])} | {fmt(e['cpu'])} |")
     c = lambda n: med[n]["cpu"] if n in med else float("nan")
@@ -98,11 +98,15 @@ def main():
             "| sigma_min(N) < 0.15 | max eps > 1e-2 |",
             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, e in med.items():
-        if "p99_ns" in e:
-            out.append(f"| `{name}` | {fmt(e['p50_ns'])} | {fmt(e['p99_ns'])} | "
-                       f"{fmt(e['p999_ns'])} | {fmt(e['max_ns'])} | {e.get('substeps', 0):.2f} | "
-                       f"{100 * e.get('substepped', 0):.1f} % | "
-                       f"{100 * e.get('rank_trigger', 0):.1f} % | {100 * e.get('error_trigger', 0):.1f} % |")
+        if "p99_ns" not in e:
+            continue
+        # BM_TimingReference/spin times a fixed arithmetic chain, not a solver: no sub-steps.
+        solver = (f"{e['substeps']:.2f} | {100 * e.get('substepped', 0):.1f} % | "
+                  f"{100 * e.get('rank_trigger', 0):.1f} % | "
+                  f"{100 * e.get('error_trigger', 0):.1f} %" if "substeps" in e
+                  else "- | - | - | -")
+        out.append(f"| `{name}` | {fmt(e['p50_ns'])} | {fmt(e['p99_ns'])} | "
+                   f"{fmt(e['p999_ns'])} | {fmt(e['max_ns'])} | {solver} |")
     scaling = {}
     for name, e in med.items():
         m = re.match(r"BM_Scaling(\w+)/(fixed|dynamic)/(\d+)$", name)

@@ -128,3 +128,10 @@ if(TARGET paper_simulation)
     set_tests_properties(repro_check_${i} PROPERTIES FIXTURES_REQUIRED repro_${fixture})
   endforeach()
 endif()
+
+# The controller loop example, back to back and paced at 1 kHz for 0.2 s: it exits non-zero when
+# a period is rejected or, paced, a period went untimed.
+if(TARGET controller_loop)
+  add_test(NAME example_controller_loop COMMAND controller_loop 1)
+  add_test(NAME example_controller_loop_paced COMMAND controller_loop --paced 0.2)
+endif()

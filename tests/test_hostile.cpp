@@ -5,9 +5,12 @@
 
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "solver_fixture.hpp"
 
@@ -66,18 +69,30 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
   Rig rig(SolverParams::recommended());
   rig.run_checked(10);
   const S::JointVector held = rig.out.command_position;
-  std::vector<std::function<void(S::Input&, double)>> fields;
+  // Each field with the fault that must name it.
+  using eacik::InputFault;
+  std::vector<std::pair<std::function<void(S::Input&, double)>, InputFault>> fields;
   for (int i = 0; i < 3; ++i) {
-    fields.push_back([i](S::Input& in, double v) { in.torso_position[i] = v; });
-    fields.push_back([i](S::Input& in, double v) { in.torso_velocity[i] = v; });
+    fields.emplace_back([i](S::Input& in, double v) { in.torso_position[i] = v; },
+                        InputFault::TorsoPosition);
+    fields.emplace_back([i](S::Input& in, double v) { in.torso_velocity[i] = v; },
+                        InputFault::TorsoVelocity);
   }
   for (int k = 0; k < 2; ++k) {
+    const bool left = k == eacik::kLeft;
     for (int i = 0; i < 3; ++i) {
-      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].position[i] = v; });
-      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].linear_velocity[i] = v; });
-      fields.push_back([k, i](S::Input& in, double v) { in.reference[k].angular_velocity[i] = v; });
+      fields.emplace_back([k, i](S::Input& in, double v) { in.reference[k].position[i] = v; },
+                          left ? InputFault::LeftPosition : InputFault::RightPosition);
+      fields.emplace_back(
+          [k, i](S::Input& in, double v) { in.reference[k].linear_velocity[i] = v; },
+          left ? InputFault::LeftLinearVelocity : InputFault::RightLinearVelocity);
+      fields.emplace_back(
+          [k, i](S::Input& in, double v) { in.reference[k].angular_velocity[i] = v; },
+          left ? InputFault::LeftAngularVelocity : InputFault::RightAngularVelocity);
       for (int j = 0; j < 3; ++j) {
-        fields.push_back([k, i, j](S::Input& in, double v) { in.reference[k].rotation(i, j) = v; });
+        fields.emplace_back(
+            [k, i, j](S::Input& in, double v) { in.reference[k].rotation(i, j) = v; },
+            left ? InputFault::LeftRotation : InputFault::RightRotation);
       }
     }
   }
@@ -88,10 +103,12 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
         -std::numeric_limits<double>::infinity(), 1.5e6, -1e200}) {
-    for (const auto& set : fields) {
+    for (const auto& [set, fault] : fields) {
       S::Input in = rig.in;
       set(in, bad);
       ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+      ASSERT_EQ(rig.out.diagnostics.input_fault, fault)
+          << eacik::to_string(rig.out.diagnostics.input_fault) << " for a value of " << bad;
       ASSERT_EQ(rig.out.command_position, held);
       ASSERT_EQ(rig.out.command_velocity, S::JointVector::Zero());
       ++rejected;
@@ -101,6 +118,7 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
     S::Input in = rig.in;
     in.secondary = &secondary;
     ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+    ASSERT_EQ(rig.out.diagnostics.input_fault, InputFault::Secondary);
     ++rejected;
   }
   EXPECT_EQ(rejected, 5 * (6 + 2 * 3 * 3 + 2 * 9) + 5);
@@ -108,6 +126,18 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
   EXPECT_MAT_NEAR(rig.ik.position(), ik_state, 0.0);
   EXPECT_MAT_NEAR(rig.out.ik_position, ik_state, 0.0);
   rig.run_checked(10);
+  EXPECT_EQ(rig.out.diagnostics.input_fault, InputFault::None);
+  // A finite rotation that is not one, and a reflection, name the rotation too.
+  S::Input in = rig.in;
+  in.reference[1].rotation(0, 1) += 0.01;
+  ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+  EXPECT_EQ(rig.out.diagnostics.input_fault, InputFault::RightRotation);
+  in = rig.in;
+  in.reference[0].rotation.col(2) *= -1.0;
+  ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
+  EXPECT_EQ(rig.out.diagnostics.input_fault, InputFault::LeftRotation);
+  EXPECT_STREQ(eacik::to_string(InputFault::LeftRotation),
+               "left reference rotation: non-finite, not orthonormal, or det < 0");
 }
 
 // A held period is a real stop: the command velocity sent was zero, and the shaper starts the
@@ -162,8 +192,14 @@ TEST(Hostile, WrongSizedOutputStopsTheShaperToo) {
   D::Output wrong;  // empty vectors
   ASSERT_EQ(ik.step(in, wrong), StepStatus::RejectedInput);
   EXPECT_TRUE(wrong.diagnostics.flags.bad_input);
+  EXPECT_EQ(wrong.diagnostics.input_fault, eacik::InputFault::OutputSize);
   ASSERT_NE(ik.step(in, out), StepStatus::RejectedInput);
   EXPECT_LT(out.command_velocity.cwiseAbs().maxCoeff(), 0.5 * moving);
+  // A torso vector of the wrong size is named as such.
+  D::Input short_torso = in;
+  short_torso.torso_position.resize(2);
+  ASSERT_EQ(ik.step(short_torso, out), StepStatus::RejectedInput);
+  EXPECT_EQ(out.diagnostics.input_fault, eacik::InputFault::TorsoSize);
 }
 
 // A valid but extreme gamma (1e308) and a finite reference 10 km away overflow gamma * eps: the
@@ -176,6 +212,7 @@ TEST(Hostile, OverflowingErrorNormsAreRejected) {
   rig.in.reference[0].position += Eigen::Vector3d(1e4, 0.0, 0.0);
   ASSERT_EQ(rig.ik.step(rig.in, rig.out), StepStatus::RejectedInput);
   EXPECT_TRUE(rig.out.diagnostics.flags.bad_input);
+  EXPECT_EQ(rig.out.diagnostics.input_fault, eacik::InputFault::ErrorOverflow);
   EXPECT_TRUE(rig.out.diagnostics.eps.allFinite() && rig.out.diagnostics.lambda.allFinite() &&
               rig.out.diagnostics.cost.allFinite());
   EXPECT_EQ(rig.out.command_position, held);
@@ -201,6 +238,75 @@ TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
     EXPECT_EQ(rig.out.status, StepStatus::Degraded);  // ... and the status says so
     EXPECT_NE(rig.out.status, StepStatus::RejectedInput);
   }
+}
+
+// One hand's target out of reach, the other's reachable and held: EAC-IK's synchronization error
+// E12 = E1 - E2 couples the arms, so the reachable hand can be pulled off its target (it shares
+// the error the other cannot remove); the stacked baselines solve the arms independently. The
+// figures are those of docs/solver.md; the asserts pin the statuses that tell a caller and the
+// baselines' independence.
+template <typename Solver>
+double reachable_hand_error(const SolverParams& p, double beyond, StepStatus& status,
+                            double& far_error) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  Solver ik(robot.model, robot.topo, p);
+  const typename Solver::JointVector posture = eacik::paper::comfort_posture();
+  typename Solver::ArmVector q1 = posture.template head<8>(), q2 = posture.template tail<8>();
+  auto in = ik.make_input();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  in.torso_position = qb;  // torso held, references at rest
+  for (int k = 0; k < 2; ++k) {
+    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
+    in.reference[k].linear_velocity.setZero();
+    in.reference[k].angular_velocity.setZero();
+  }
+  EXPECT_TRUE(ik.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
+  ik.reset(q1, q2);
+  in.reference[1].position += Eigen::Vector3d(beyond, 0.0, 0.0);  // forward, past the reach
+  auto out = ik.make_output();
+  for (int i = 0; i < 3000; ++i) status = ik.step(in, out);
+  EXPECT_TRUE(out.command_position.allFinite());
+  far_error = out.diagnostics.e2.template head<3>().norm();
+  return out.diagnostics.e1.template head<3>().norm();
+}
+
+TEST(Hostile, OneHandOutOfReachIsReportedAndTheBaselinesKeepTheOther) {
+  std::cout << "[ figures  ] right target moved forward by 0.3 / 0.6 / 1 m, left reachable: left "
+               "position error at theta after 3 s [m] (status), then the right one for each:";
+  for (const double beyond : {0.3, 0.6, 1.0}) {
+    StepStatus rec_status{}, pap_status{}, znn_status{}, dls_status{};
+    double far[4] = {0, 0, 0, 0};
+    const double rec =
+        reachable_hand_error<S>(SolverParams::recommended(), beyond, rec_status, far[0]);
+    const double pap = reachable_hand_error<S>(SolverParams::paper(), beyond, pap_status, far[1]);
+    const double znn =
+        reachable_hand_error<eacik::ZnnIk<3, 8>>(SolverParams::paper(), beyond, znn_status, far[2]);
+    const double dls =
+        reachable_hand_error<eacik::DlsIk<3, 8>>(SolverParams::paper(), beyond, dls_status, far[3]);
+    std::cout << std::scientific << std::setprecision(2) << " " << beyond << " m: recommended "
+              << rec << " (" << eacik::to_string(rec_status) << "), paper " << pap << " ("
+              << eacik::to_string(pap_status) << "), ZNN " << znn << " ("
+              << eacik::to_string(znn_status) << "), DLS " << dls << " ("
+              << eacik::to_string(dls_status) << "), right " << far[0] << " / " << far[1] << " / "
+              << far[2] << " / " << far[3] << ";";
+    // A target a tenth of a metre or more away is reported, except by ZNN, which measures no
+    // rank loss (docs/solver.md, "Baselines"); at 0.3 m the paper's EAC-IK ends 7 mm from it,
+    // blocked by joint limits, and reads Limited.
+    const StepStatus statuses[4] = {rec_status, pap_status, znn_status, dls_status};
+    for (int m = 0; m < 4; ++m) {
+      if (far[m] < 0.1) continue;
+      if (m == 2) {
+        EXPECT_NE(statuses[m], StepStatus::Degraded) << beyond;
+      } else {
+        EXPECT_EQ(statuses[m], StepStatus::Degraded) << "method " << m << ", " << beyond;
+      }
+    }
+    // The stacked baselines keep the reachable hand on its target; EAC-IK's figures are printed.
+    EXPECT_LT(znn, 1e-6) << beyond;
+    EXPECT_LT(dls, 1e-6) << beyond;
+  }
+  std::cout << std::defaultfloat << "\n";
 }
 
 // The flags cover every evaluation of a period: with ten sub-steps, a joint that reaches a

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "test_util.hpp"
 
@@ -141,6 +144,40 @@ TEST_F(PaperModel, FixedAndRunTimeSizesAgree) {
     // Single precision: a few ulps of 1 m scale per joint.
     EXPECT_MAT_NEAR(fl.jacobian, sl.jacobian, 2e-5);
     EXPECT_MAT_NEAR(fr.position, sr.position, 2e-5);
+  }
+}
+
+// The base need not be the URDF's root: with a `world` link above base_link (placed off the
+// origin and turned), poses and Jacobians are still those in base_link's frame, unchanged.
+TEST_F(PaperModel, BaseBelowTheRootGivesTheSameBaseFrame) {
+  std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const std::size_t robot = urdf.find("<robot");
+  const std::size_t at = urdf.find('>', robot);
+  ASSERT_TRUE(robot != std::string::npos && at != std::string::npos);
+  urdf.insert(at + 1,
+              "\n<link name=\"world\"/>\n<joint name=\"world_to_base\" type=\"fixed\">"
+              "<parent link=\"world\"/><child link=\"base_link\"/>"
+              "<origin xyz=\"1 -2 0.5\" rpy=\"0.3 -0.2 1.1\"/></joint>\n");
+  const Model rooted = eacik::load_urdf_string(urdf);
+  ASSERT_NE(rooted.find_link("world"), -1);
+  const auto rooted_topo =
+      eacik::make_dual_arm_topology(rooted, "base_link", "left_tool", "right_tool");
+  const eacik::PaperKinematics kin(model, topo), below(rooted, rooted_topo);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto qb = eacik_test::random_within(kin.torso_lower(), kin.torso_upper(), rng);
+    const auto q1 = eacik_test::random_within(kin.arm_lower(0), kin.arm_upper(0), rng);
+    const auto q2 = eacik_test::random_within(kin.arm_lower(1), kin.arm_upper(1), rng);
+    auto l = kin.make_tip(0), r = kin.make_tip(1), bl = below.make_tip(0), br = below.make_tip(1);
+    ASSERT_TRUE(kin.compute(qb, q1, q2, l, r));
+    ASSERT_TRUE(below.compute(qb, q1, q2, bl, br));
+    EXPECT_MAT_NEAR(l.position, bl.position, 1e-14);
+    EXPECT_MAT_NEAR(r.rotation, br.rotation, 1e-14);
+    EXPECT_MAT_NEAR(l.jacobian, bl.jacobian, 1e-14);
+    EXPECT_MAT_NEAR(r.jacobian, br.jacobian, 1e-14);
   }
 }
 

@@ -378,6 +378,40 @@ TEST(SolverStall, TriggerSubStepsAStalledStaticCase) {
   EXPECT_LE(t_conv[1], 0.5);
 }
 
+// Steady tracking whose small error does not fall is not a stall: the references move further
+// in a period than the error is large, and sub-steps would not lower it. Mirrored 3 cm circles at
+// 0.5 Hz (0.094 m/s) from the Section 4 start, noise-free, with the Section 4 torso motion: the
+// error settles near 1e-6 m, inside the stall band, where the stall trigger once sub-stepped
+// every period ten times for no lower error.
+TEST(SolverStall, SteadyTrackingIsNotSubStepped) {
+  using S = eacik::PaperEacIk;
+  const auto circles = [](int k, double t) {
+    eacik::paper::RpyReference r = eacik::paper::section4(k, 0.0);
+    r.rpy_rate.setZero();
+    const double w = M_PI, radius = 0.03, sign = k == eacik::kLeft ? 1.0 : -1.0;
+    r.position += sign * radius * Eigen::Vector3d(0, std::sin(w * t), 1 - std::cos(w * t));
+    r.velocity = sign * radius * w * Eigen::Vector3d(0, std::cos(w * t), std::sin(w * t));
+    return r;
+  };
+  const S::JointVector posture = eacik::paper::comfort_posture();
+  const SolverParams rec = SolverParams::recommended();
+  SolverParams fixed = rec;  // every period split as the stall trigger would split it
+  fixed.substeps = fixed.max_substeps;
+  const auto adaptive = eacik_test::run_path<S>(rec, circles, 4.0, nullptr, &posture);
+  const auto split = eacik_test::run_path<S>(fixed, circles, 4.0, nullptr, &posture);
+  std::cout << std::scientific << std::setprecision(3)
+            << "[ figures  ] mirrored 3 cm circles at 0.5 Hz: mean |e1p|, |e2p| at theta "
+            << adaptive.e1p_theta << ", " << adaptive.e2p_theta << " m with " << std::defaultfloat
+            << adaptive.substeps << " sub-steps/period; " << std::scientific << split.e1p_theta
+            << ", " << split.e2p_theta << " m with " << std::defaultfloat << split.substeps << "\n";
+  EXPECT_LE(adaptive.substeps, 1.1);
+  // What the sub-steps would have bought: the error without them is within a tenth of theirs.
+  EXPECT_LE(adaptive.e1p_theta, 1.1 * split.e1p_theta);
+  EXPECT_LE(adaptive.e2p_theta, 1.1 * split.e2p_theta);
+  EXPECT_LE(adaptive.e1p_theta, 1e-5);
+  EXPECT_TRUE(adaptive.finite && split.finite);
+}
+
 // The Section 4 path, noise-free: with feedforward the mean position error at theta is below
 // 1e-5 m; with u = 0 (the paper's setting) the figure is reported.
 TYPED_TEST(Solver, Section4PathNoiseFree) {
@@ -486,6 +520,42 @@ TEST(StaticSolve, ReachesThePathStartAndFailsClearlyOutOfReach) {
     EXPECT_FALSE(bad.converged);
     EXPECT_NE(bad.message.find(needle), std::string::npos) << bad.message;
     EXPECT_EQ(q1, posture.head<8>());  // untouched
+  }
+  // Bad references and positions: the message names the field and the side.
+  {
+    auto l = left, r = right;
+    r.linear_velocity[1] = std::nan("");
+    auto bad = ik.solve_static(qb, l, r, q1, q2);
+    EXPECT_NE(bad.message.find("right reference linear_velocity"), std::string::npos)
+        << bad.message;
+    r = right;
+    l.rotation(2, 0) += 1e-3;
+    bad = ik.solve_static(qb, l, r, q1, q2);
+    EXPECT_NE(bad.message.find("left reference rotation: non-finite, not orthonormal"),
+              std::string::npos)
+        << bad.message;
+    const eacik::DynamicEacIk dyn(robot.model, robot.topo);
+    Eigen::VectorXd qbd_dyn = qb, ql_dyn = posture.head<7>(), qr_dyn = posture.tail<8>();
+    bad = dyn.solve_static(qbd_dyn, left, right, ql_dyn, qr_dyn);
+    EXPECT_EQ(bad.message, "solve_static: q_left has 7 values, the left arm has 8 joints");
+    ql_dyn = posture.head<8>();
+    qbd_dyn.resize(2);
+    bad = dyn.solve_static(qbd_dyn, left, right, ql_dyn, qr_dyn);
+    EXPECT_EQ(bad.message, "solve_static: the torso position has 2 values, the torso has 3 joints");
+  }
+  // A torso outside its limits (it is given, not solved) is pointed out when the arms fail.
+  {
+    Eigen::Vector3d turned = qb;
+    turned[0] = 3.0;
+    ASSERT_GT(turned[0], ik.kinematics().torso_upper()[0]);
+    q1 = posture.head<8>();
+    q2 = posture.tail<8>();
+    const auto behind = ik.solve_static(turned, left, right, q1, q2);
+    ASSERT_FALSE(behind.converged);
+    const std::string note =
+        "torso joint '" + ik.kinematics().torso_names()[0] + "' is at 3, outside its limits [";
+    EXPECT_NE(behind.message.find(note), std::string::npos) << behind.message;
+    EXPECT_EQ(far.message.find("torso joint"), std::string::npos) << far.message;
   }
 }
 

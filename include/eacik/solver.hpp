@@ -74,6 +74,64 @@ struct StepFlags {
   bool bad_input = false;             ///< the input was rejected (see StepStatus::RejectedInput)
 };
 
+/// What step() refused (StepStatus::RejectedInput), or what solve_static() found wrong in its
+/// references and torso position: the first fault found, in this order.
+enum class InputFault : std::uint8_t {
+  None,                  ///< nothing refused
+  OutputSize,            ///< an Output vector is not of num_joints() entries (step() only)
+  TorsoSize,             ///< torso_position or torso_velocity is not of the torso's joint count
+  TorsoPosition,         ///< torso_position: non-finite, or above input_limit in magnitude
+  TorsoVelocity,         ///< torso_velocity: non-finite, or above input_limit in magnitude
+  LeftPosition,          ///< reference[kLeft].position: non-finite, or above input_limit
+  LeftRotation,          ///< reference[kLeft].rotation: non-finite, not orthonormal or det < 0
+  LeftLinearVelocity,    ///< reference[kLeft].linear_velocity: non-finite, or above input_limit
+  LeftAngularVelocity,   ///< reference[kLeft].angular_velocity: non-finite, or above input_limit
+  RightPosition,         ///< reference[kRight].position, as for the left
+  RightRotation,         ///< reference[kRight].rotation
+  RightLinearVelocity,   ///< reference[kRight].linear_velocity
+  RightAngularVelocity,  ///< reference[kRight].angular_velocity
+  Secondary,             ///< secondary: not of num_joints() entries, non-finite, or above the limit
+  ErrorOverflow,         ///< errors whose weighted norms (or gamma times them) are not finite
+};
+
+/// What a fault says, naming the field ("left reference rotation: non-finite, not orthonormal,
+/// or det < 0", ...).
+inline const char* to_string(InputFault f) {
+  switch (f) {
+    case InputFault::None:
+      return "none";
+    case InputFault::OutputSize:
+      return "output: a vector not of num_joints() entries";
+    case InputFault::TorsoSize:
+      return "torso_position or torso_velocity: not of the torso's joint count";
+    case InputFault::TorsoPosition:
+      return "torso_position: non-finite or above input_limit";
+    case InputFault::TorsoVelocity:
+      return "torso_velocity: non-finite or above input_limit";
+    case InputFault::LeftPosition:
+      return "left reference position: non-finite or above input_limit";
+    case InputFault::LeftRotation:
+      return "left reference rotation: non-finite, not orthonormal, or det < 0";
+    case InputFault::LeftLinearVelocity:
+      return "left reference linear_velocity: non-finite or above input_limit";
+    case InputFault::LeftAngularVelocity:
+      return "left reference angular_velocity: non-finite or above input_limit";
+    case InputFault::RightPosition:
+      return "right reference position: non-finite or above input_limit";
+    case InputFault::RightRotation:
+      return "right reference rotation: non-finite, not orthonormal, or det < 0";
+    case InputFault::RightLinearVelocity:
+      return "right reference linear_velocity: non-finite or above input_limit";
+    case InputFault::RightAngularVelocity:
+      return "right reference angular_velocity: non-finite or above input_limit";
+    case InputFault::Secondary:
+      return "secondary: not of num_joints() entries, non-finite, or above input_limit";
+    case InputFault::ErrorOverflow:
+      return "pose errors too large for their weighted norms (or gamma times them) to be finite";
+  }
+  return "unknown";
+}
+
 /// Reference for one tool frame at the current period, everything in the base frame.
 template <typename Scalar = double>
 struct PoseReference {
@@ -163,6 +221,7 @@ class DualArmIk {
     Scalar damping = 0;       ///< mu^2 added in the solve [-]
     int substeps = 0;         ///< integration sub-steps used this period
     StepFlags flags;          ///< what shaped the period, in any of its evaluations
+    InputFault input_fault = InputFault::None;  ///< what was refused, with RejectedInput
   };
 
   /// The command for the next period and what produced it.
@@ -233,7 +292,7 @@ class DualArmIk {
   void integrate(Scalar h, const JointVector& rate);
   // 1 + sqrt(eps): the rounding a step to the speed limit may carry (1 + 1.5e-8 in double).
   static Scalar speed_slack() { return Scalar(1) + std::sqrt(Eigen::NumTraits<Scalar>::epsilon()); }
-  bool input_valid(const Input& in) const;
+  InputFault check_input(const Input& in) const;
   // Largest |R^T R - I| coefficient accepted in a reference rotation: 1e-6, or a thousand
   // rounding units of a Scalar coarser than double (a float rotation integrated period by
   // period drifts past 1e-6 within 15 periods).
@@ -241,7 +300,7 @@ class DualArmIk {
     return std::max(Scalar(1e-6), Scalar(1000) * Eigen::NumTraits<Scalar>::epsilon());
   }
   void stop();
-  StepStatus reject(Output& out);
+  StepStatus reject(Output& out, InputFault fault);
   // Throws ParameterError naming the first joint of q (both arms) that is not finite or outside
   // its limits: "<caller>: joint '<name>' <what> <value> ...".
   void require_within_limits(const JointVector& q, const char* caller, const char* what) const;
@@ -497,26 +556,35 @@ DualArmIk<NB, NA, kMethod, Orientation, Scalar>::make_input() const {
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-bool DualArmIk<NB, NA, kMethod, Orientation, Scalar>::input_valid(const Input& in) const {
-  if (in.torso_position.size() != nb_ || in.torso_velocity.size() != nb_) return false;
+InputFault DualArmIk<NB, NA, kMethod, Orientation, Scalar>::check_input(const Input& in) const {
+  if (in.torso_position.size() != nb_ || in.torso_velocity.size() != nb_) {
+    return InputFault::TorsoSize;
+  }
   const Scalar limit = Scalar(params_.input_limit);
   const auto bounded = [limit](const auto& x) {
     return detail::all_finite(x) && (x.array().abs() <= limit).all();  // all(): true if empty
   };
-  if (!bounded(in.torso_position) || !bounded(in.torso_velocity)) return false;
-  for (const Reference& r : in.reference) {
-    if (!bounded(r.position) || !detail::all_finite(r.rotation) || !bounded(r.linear_velocity) ||
-        !bounded(r.angular_velocity)) {
-      return false;
-    }
+  if (!bounded(in.torso_position)) return InputFault::TorsoPosition;
+  if (!bounded(in.torso_velocity)) return InputFault::TorsoVelocity;
+  constexpr int kFaults = 4;  // per reference: position, rotation, linear, angular velocity
+  static_assert(int(InputFault::RightPosition) == int(InputFault::LeftPosition) + kFaults);
+  for (int k = 0; k < 2; ++k) {
+    const Reference& r = in.reference[k];
+    const auto fault = [k](InputFault left) { return InputFault(int(left) + k * kFaults); };
+    if (!bounded(r.position)) return fault(InputFault::LeftPosition);
+    if (!detail::all_finite(r.rotation)) return fault(InputFault::LeftRotation);
     const Matrix3 RtR = r.rotation.transpose() * r.rotation;
-    if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > rotation_tolerance()) return false;
-    if (r.rotation.determinant() < Scalar(0)) return false;
+    if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > rotation_tolerance() ||
+        r.rotation.determinant() < Scalar(0)) {
+      return fault(InputFault::LeftRotation);
+    }
+    if (!bounded(r.linear_velocity)) return fault(InputFault::LeftLinearVelocity);
+    if (!bounded(r.angular_velocity)) return fault(InputFault::LeftAngularVelocity);
   }
   if (in.secondary && (in.secondary->size() != n_ || !bounded(*in.secondary))) {
-    return false;
+    return InputFault::Secondary;
   }
-  return true;
+  return InputFault::None;
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
@@ -529,9 +597,10 @@ void DualArmIk<NB, NA, kMethod, Orientation, Scalar>::stop() {
 }
 
 template <int NB, int NA, Method kMethod, typename Orientation, typename Scalar>
-StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reject(Output& out) {
+StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::reject(Output& out, InputFault fault) {
   out.diagnostics = Diagnostics{};
   out.diagnostics.flags.bad_input = true;
+  out.diagnostics.input_fault = fault;
   stop();
   out.command_position = theta_ + dev_c_;
   out.command_velocity.setZero(n_);
@@ -854,10 +923,13 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
     // the same, as for any rejected input.
     stop();
     d.flags.bad_input = true;
+    d.input_fault = InputFault::OutputSize;
     out.status = StepStatus::RejectedInput;
     return out.status;
   }
-  if (!input_valid(in)) return reject(out);
+  if (const InputFault fault = check_input(in); fault != InputFault::None) {
+    return reject(out, fault);
+  }
   const Scalar dt = Scalar(params_.dt);
   theta_start_ = theta_;
   // First evaluation at the start of the period: the diagnostics of the step.
@@ -868,7 +940,7 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   if (!detail::all_finite(d.eps) || !detail::all_finite(d.lambda)) {
     // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
     // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
-    return reject(out);
+    return reject(out, InputFault::ErrorOverflow);
   }
   // The reduced system stalls at Euler 1 ms near rank loss of N (docs/solver.md): there the
   // minimum-norm correction grows, and one step of it moves a hand across its error further
@@ -892,9 +964,18 @@ StepStatus DualArmIk<NB, NA, kMethod, Orientation, Scalar>::step(const Input& in
   // second-order error (docs/solver.md), so small errors that the last period did not reduce by
   // half the law's decay are sub-stepped, and kept so until they leave the band: one step back
   // would undo what the sub-steps gained.
-  const bool in_band = kMethod == Method::EacIk && params_.max_substeps > m &&
-                       eps_max > Scalar(params_.substep_singular_floor) &&
-                       eps_max < Scalar(params_.substep_stall_error);
+  // Only with the references at rest relative to the error, though: where they move further in
+  // one period than the error is large (a_k = Ykr' - J2k thb', the motion asked of hand k), a small
+  // error that does not fall is steady tracking, which sub-steps hardly lower.
+  bool in_band = kMethod == Method::EacIk && params_.max_substeps > m &&
+                 eps_max > Scalar(params_.substep_singular_floor) &&
+                 eps_max < Scalar(params_.substep_stall_error);
+  if (in_band) {
+    const Scalar mp = Scalar(params_.position_weight), ma = Scalar(params_.orientation_weight);
+    for (int k = 0; k < 2; ++k) {
+      in_band = in_band && dt * weighted_norm<Scalar>(a_[k], mp, ma) < eps_max;
+    }
+  }
   stalled_ = in_band && (stalled_ || (eps_prev_ > Scalar(0) && eps_max > stall_ratio_ * eps_prev_));
   eps_prev_ = eps_max;
   if (params_.max_substeps > m &&
@@ -1019,11 +1100,25 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
     const TorsoVector& qb, const Reference& left, const Reference& right, ArmVector& q_left,
     ArmVector& q_right, const StaticSolveOptions& options) const {
   StaticSolveResult result;
-  if (qb.size() != nb_ || q_left.size() != na1_ || q_right.size() != na2_ || !qb.allFinite() ||
-      !q_left.allFinite() || !q_right.allFinite()) {
-    result.message = "solve_static: wrong size or non-finite torso or arm positions";
-    return result;
+  const auto count = [](const char* what, Eigen::Index got, int want, const char* of) {
+    return "solve_static: " + std::string(what) + " has " + std::to_string(got) + " values, " + of +
+           " has " + std::to_string(want) + " joints";
+  };
+  // The first fault found, as check_input() reports it.
+  if (qb.size() != nb_) {
+    result.message = count("the torso position", qb.size(), nb_, "the torso");
+  } else if (q_left.size() != na1_) {
+    result.message = count("q_left", q_left.size(), na1_, "the left arm");
+  } else if (q_right.size() != na2_) {
+    result.message = count("q_right", q_right.size(), na2_, "the right arm");
+  } else if (!qb.allFinite()) {
+    result.message = "solve_static: the torso position is not finite";
+  } else if (!q_left.allFinite()) {
+    result.message = "solve_static: q_left is not finite";
+  } else if (!q_right.allFinite()) {
+    result.message = "solve_static: q_right is not finite";
   }
+  if (!result.message.empty()) return result;
   // Options a NaN or a negative count would turn into a false success or a misleading message.
   const auto bad_option = [&](const char* name, double value) {
     result.message = "solve_static: options." + std::string(name) + " = " +
@@ -1045,10 +1140,8 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
   Input in = make_input();
   in.torso_position = qb;
   in.reference = {left, right};
-  if (!input_valid(in)) {
-    result.message =
-        "solve_static: a reference or the torso position is non-finite, above "
-        "SolverParams::input_limit, or (rotation) not orthonormal";
+  if (const InputFault fault = check_input(in); fault != InputFault::None) {
+    result.message = std::string("solve_static: ") + to_string(fault);
     return result;
   }
   Tip tl = kin_.make_tip(0), tr = kin_.make_tip(1);
@@ -1109,6 +1202,17 @@ StaticSolveResult DualArmIk<NB, NA, kMethod, Orientation, Scalar>::solve_static(
            detail::round_trip(StaticSolveOptions::defaults<Scalar>().tolerance) + ")";
   } else {
     why += "pose out of reach, blocked by joint limits, or max_iterations too small";
+  }
+  // The torso is given, not solved: one outside its limits (degrees for radians, say) moves the
+  // shoulders where the poses may not be reachable.
+  for (int i = 0; i < nb_; ++i) {
+    if (qb[i] < kin_.torso_lower()[i] || qb[i] > kin_.torso_upper()[i]) {
+      why += "; note: torso joint '" + kin_.torso_names()[static_cast<std::size_t>(i)] +
+             "' is at " + detail::round_trip(qb[i]) + ", outside its limits [" +
+             detail::round_trip(kin_.torso_lower()[i]) + ", " +
+             detail::round_trip(kin_.torso_upper()[i]) + "]";
+      break;
+    }
   }
   result.message = why;
   return result;
