@@ -90,7 +90,9 @@ BENCHMARK(BM_Paired_znn_blockdiag)
 void time_counters(benchmark::State& state, std::vector<double>& ns) {
   if (ns.empty()) return;
   const auto quantile = [&](double q) {
-    const std::size_t k = std::min(ns.size() - 1, static_cast<std::size_t>(q * ns.size()));
+    // Nearest rank: the ceil(q n)-th smallest.
+    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(ns.size())));
+    const std::size_t k = std::min(ns.size(), std::max<std::size_t>(rank, 1)) - 1;
     std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(k), ns.end());
     return ns[k];
   };

@@ -9,7 +9,9 @@
 //               80: what a controller process does on Linux (needs root, or CAP_SYS_NICE or an
 //               RLIMIT_RTPRIO of 80, and CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK; without
 //               them the loop says so and runs paced all the same).
-// The exit status is 0 only when no period was rejected and, paced, every period was timed.
+// The exit status is 0 only when no period was rejected and, paced, every sleep succeeded. The
+// path's time advances by 1 ms a period, not by the clock: after an overrun the references carry
+// on from where they were, so the results do not depend on the pacing.
 #include <eacik/eacik.hpp>
 #include <eacik/paper.hpp>
 
@@ -32,10 +34,12 @@
 
 namespace {
 
-// Quantile q of the values (reorders them), q in [0, 1].
+// Quantile q of the values by nearest rank, the ceil(q n)-th smallest (reorders them), q in
+// (0, 1].
 double quantile(std::vector<double>& v, double q) {
   if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size())));
+  const auto rank = static_cast<std::size_t>(std::ceil(q * double(v.size())));
+  const std::size_t k = std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -153,7 +157,7 @@ int main(int argc, char** argv) {
   step_us.reserve(static_cast<std::size_t>(periods));
   if (paced) wake_us.reserve(static_cast<std::size_t>(periods));
   int count[4] = {0, 0, 0, 0};
-  long overruns = 0;
+  long overruns = 0, sleep_failures = 0;
   double sum_eps = 0, max_eps = 0;
 #ifdef EACIK_HAVE_PACING
   if (realtime) enter_realtime();
@@ -165,8 +169,10 @@ int main(int argc, char** argv) {
 #ifdef EACIK_HAVE_PACING
     if (paced) {
       // Sleep to the period's start (absolute: no drift); how late the wake-up came is measured.
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+      int rc = 0;
+      while ((rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr)) == EINTR) {
       }
+      if (rc != 0) ++sleep_failures;  // the period runs unpaced; counted, and the exit says so
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
       wake_us.push_back(elapsed_us(deadline, now));
@@ -211,6 +217,8 @@ int main(int argc, char** argv) {
     print_times("wake-up latency after each 1 ms deadline", wake_us);
     std::printf("overruns (work past the next deadline; the grid then restarts): %ld\n", overruns);
   }
-  const bool all_timed = !paced || wake_us.size() == static_cast<std::size_t>(periods);
-  return count[3] == 0 && all_timed ? 0 : 1;
+  if (sleep_failures > 0) {
+    std::printf("clock_nanosleep failed in %ld periods\n", sleep_failures);
+  }
+  return count[3] == 0 && sleep_failures == 0 ? 0 : 1;
 }

@@ -129,9 +129,11 @@ if(TARGET paper_simulation)
   endforeach()
 endif()
 
-# The controller loop example, back to back and paced at 1 kHz for 0.2 s: it exits non-zero when
-# a period is rejected or, paced, a period went untimed.
+# The controller loop example, 1 s back to back and, on Linux, 0.2 s paced at 1 kHz: it exits
+# non-zero when a period is rejected or a paced sleep fails.
 if(TARGET controller_loop)
   add_test(NAME example_controller_loop COMMAND controller_loop 1)
-  add_test(NAME example_controller_loop_paced COMMAND controller_loop --paced 0.2)
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    add_test(NAME example_controller_loop_paced COMMAND controller_loop --paced 0.2)
+  endif()
 endif()
