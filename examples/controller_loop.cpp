@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     }
   }
 #ifndef EACIK_HAVE_PACING
+  (void)realtime;
   if (paced) {
     std::fprintf(stderr, "controller_loop: --paced and --realtime need Linux\n");
     return 2;
