@@ -20,16 +20,18 @@ using eacik::SolverParams;
 using eacik::StepStatus;
 using S = eacik::PaperEacIk;
 
-struct Rig {
-  S ik;
-  S::Input in;
-  S::Output out;
-  explicit Rig(const SolverParams& p)
+// A solver at the static solution of the Section 4 start, with its input and output.
+template <typename Solver = S>
+struct RigOf {
+  Solver ik;
+  typename Solver::Input in;
+  typename Solver::Output out;
+  explicit RigOf(const SolverParams& p)
       : ik(eacik_test::PaperRobot::get().model, eacik_test::PaperRobot::get().topo, p),
         in(ik.make_input()),
         out(ik.make_output()) {
-    const S::JointVector posture = eacik::paper::comfort_posture();
-    S::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
+    const typename Solver::JointVector posture = eacik::paper::comfort_posture();
+    typename Solver::ArmVector q1 = posture.template head<8>(), q2 = posture.template tail<8>();
     Eigen::Vector3d qb, qbd;
     eacik::paper::torso(0.0, qb, qbd);
     in.torso_position = qb;
@@ -41,14 +43,14 @@ struct Rig {
     reset(q1, q2);
   }
   // Restarts the solver there, and `out` with it: out.command_position is the command last sent.
-  void reset(const S::ArmVector& q1, const S::ArmVector& q2) {
+  void reset(const typename Solver::ArmVector& q1, const typename Solver::ArmVector& q2) {
     ik.reset(q1, q2);
     out = ik.make_output();
   }
   // Steps n times and checks that every command is finite and inside the limits.
   void run_checked(int n) {
     for (int i = 0; i < n; ++i) {
-      const S::JointVector sent = out.command_position;
+      const typename Solver::JointVector sent = out.command_position;
       ik.step(in, out);
       ASSERT_TRUE(out.command_position.allFinite() && out.command_velocity.allFinite());
       for (int j = 0; j < 16; ++j) {
@@ -64,6 +66,7 @@ struct Rig {
     }
   }
 };
+using Rig = RigOf<>;
 
 TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
   Rig rig(SolverParams::recommended());
@@ -248,27 +251,17 @@ TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
 template <typename Solver>
 double reachable_hand_error(const SolverParams& p, double beyond, StepStatus& status,
                             double& far_error) {
-  const auto& robot = eacik_test::PaperRobot::get();
-  Solver ik(robot.model, robot.topo, p);
-  const typename Solver::JointVector posture = eacik::paper::comfort_posture();
-  typename Solver::ArmVector q1 = posture.template head<8>(), q2 = posture.template tail<8>();
-  auto in = ik.make_input();
-  Eigen::Vector3d qb, qbd;
-  eacik::paper::torso(0.0, qb, qbd);
-  in.torso_position = qb;  // torso held, references at rest
-  for (int k = 0; k < 2; ++k) {
-    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
-    in.reference[k].linear_velocity.setZero();
-    in.reference[k].angular_velocity.setZero();
+  RigOf<Solver> rig(p);
+  rig.in.torso_velocity.setZero();  // torso held, references at rest
+  for (auto& r : rig.in.reference) {
+    r.linear_velocity.setZero();
+    r.angular_velocity.setZero();
   }
-  EXPECT_TRUE(ik.solve_static(qb, in.reference[0], in.reference[1], q1, q2).converged);
-  ik.reset(q1, q2);
-  in.reference[1].position += Eigen::Vector3d(beyond, 0.0, 0.0);  // forward, past the reach
-  auto out = ik.make_output();
-  for (int i = 0; i < 3000; ++i) status = ik.step(in, out);
-  EXPECT_TRUE(out.command_position.allFinite());
-  far_error = out.diagnostics.e2.template head<3>().norm();
-  return out.diagnostics.e1.template head<3>().norm();
+  rig.in.reference[1].position += Eigen::Vector3d(beyond, 0.0, 0.0);  // forward, past the reach
+  rig.run_checked(3000);
+  status = rig.out.status;
+  far_error = rig.out.diagnostics.e2.template head<3>().norm();
+  return rig.out.diagnostics.e1.template head<3>().norm();
 }
 
 TEST(Hostile, OneHandOutOfReachIsReportedAndTheBaselinesKeepTheOther) {

@@ -56,8 +56,7 @@ T read_as(const std::string& s) {
 template <typename T = double>
 std::string round_trip(T v) {
   static_assert(std::is_floating_point_v<T>, "round_trip: a floating-point value");
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
+  std::ostringstream os = message_stream(std::numeric_limits<T>::digits10);
   for (int digits = std::numeric_limits<T>::digits10;
        digits <= std::numeric_limits<T>::max_digits10; ++digits) {
     os.str("");
