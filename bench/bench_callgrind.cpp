@@ -66,9 +66,8 @@ int main(int argc, char** argv) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::paper(), n);
   }
   if (std::strcmp(mode, "eac_paper_euler") == 0) {
-    eacik::SolverParams p = eacik::SolverParams::paper();
-    p.integrator = eacik::Integrator::Euler;  // one evaluation per period (diagnostic)
-    return run_solver<eacik::PaperEacIk>(p, n);
+    // One evaluation per period (diagnostic).
+    return run_solver<eacik::PaperEacIk>(eacik_bench::paper_euler_params(), n);
   }
   if (std::strcmp(mode, "eac_recommended") == 0) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::recommended(), n);

@@ -36,6 +36,14 @@ struct Scenario {
 /// The 22-DOF model along the Section 4 path; start = paper::comfort_posture().
 const Scenario& paper_scenario();
 
+/// The paper's parameters with explicit Euler: the paper's law with one evaluation per period
+/// instead of PECE's two. Not the paper's options; it separates an evaluation from the integrator.
+inline eacik::SolverParams paper_euler_params() {
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.integrator = eacik::Integrator::Euler;
+  return p;
+}
+
 /// A generated robot: 3-joint torso (z, y, x), two serial arms of `na` joints with alternating
 /// axes (z, x, y, ...) and 0.1-0.15 m links, following a 3 cm circle (period 4 s) around the tool
 /// pose of a bent start posture, with the Section 4 torso motion.

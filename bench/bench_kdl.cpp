@@ -144,15 +144,21 @@ void BM_KdlTreeIkVelWdls_paper22(benchmark::State& state) {
 }
 BENCHMARK(BM_KdlTreeIkVelWdls_paper22)->Name("BM_KdlTreeIkVelWdls/paper22");
 
-// KDL against EAC-IK (paper parameters), timed in alternation: ratio = KDL / EAC.
-void BM_Paired_kdl(benchmark::State& state) {
+// KDL against EAC-IK, timed in alternation: ratio = KDL / EAC.
+void paired_kdl(benchmark::State& state, const eacik::SolverParams& params) {
   with_kdl(state, [&](KdlAlongPath& kdl) {
-    eacik_bench::PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(),
-                                                   eacik::SolverParams::paper());
+    eacik_bench::PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(), params);
     eacik_bench::paired(
         state, [&] { eacik_bench::step_once(eac); }, kdl);
   });
 }
+void BM_Paired_kdl(benchmark::State& s) {
+  paired_kdl(s, eacik::SolverParams::paper());
+}
+void BM_Paired_kdl_euler(benchmark::State& s) {
+  paired_kdl(s, eacik_bench::paper_euler_params());  // the paper's law, one evaluation
+}
 BENCHMARK(BM_Paired_kdl)->Name("BM_Paired/kdl_over_eac_paper")->Iterations(1000);
+BENCHMARK(BM_Paired_kdl_euler)->Name("BM_Paired/kdl_over_eac_paper_euler")->Iterations(1000);
 
 }  // namespace

@@ -56,9 +56,7 @@ void BM_DlsStep_paper(benchmark::State& s) {
 // Diagnostic, not a target: the paper's parameters with explicit Euler (one evaluation per period
 // instead of PECE's two), to separate the cost of one evaluation from the integrator.
 void BM_EacIkStep_euler(benchmark::State& s) {
-  eacik::SolverParams p = eacik::SolverParams::paper();
-  p.integrator = eacik::Integrator::Euler;
-  step_along_path<eacik::PaperEacIk>(s, p);
+  step_along_path<eacik::PaperEacIk>(s, eacik_bench::paper_euler_params());
 }
 BENCHMARK(BM_EacIkStep_paper)->Name("BM_EacIkStep/paper22");
 BENCHMARK(BM_EacIkStep_euler)->Name("BM_EacIkStep/paper22_euler");
@@ -67,10 +65,12 @@ BENCHMARK(BM_ZnnStep_paper)->Name("BM_ZnnStep/paper22");
 BENCHMARK(BM_ZnnStep_blockdiag)->Name("BM_ZnnStep/blockdiag");
 BENCHMARK(BM_DlsStep_paper)->Name("BM_DlsStep/paper22");
 
-// The ZNN baselines against EAC-IK (paper parameters), timed in alternation: ratio = ZNN / EAC.
+// The ZNN baselines against EAC-IK, timed in alternation: ratio = ZNN / EAC (EAC-IK with the
+// paper's parameters unless `eac` says otherwise).
 template <typename Baseline>
-void paired_with_eac(benchmark::State& state, const eacik::SolverParams& baseline) {
-  PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(), eacik::SolverParams::paper());
+void paired_with_eac(benchmark::State& state, const eacik::SolverParams& baseline,
+                     const eacik::SolverParams& eac_params = eacik::SolverParams::paper()) {
+  PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(), eac_params);
   PathRunner<Baseline> other(eacik_bench::paper_scenario(), baseline);
   eacik_bench::paired(
       state, [&] { eacik_bench::step_once(eac); }, [&] { eacik_bench::step_once(other); });
@@ -85,6 +85,20 @@ BENCHMARK(BM_Paired_znn)->Name("BM_Paired/znn_over_eac_paper")->Iterations(2000)
 BENCHMARK(BM_Paired_znn_blockdiag)
     ->Name("BM_Paired/znn_blockdiag_over_eac_paper")
     ->Iterations(2000);
+// The paper's law with one evaluation per period (Euler), against PECE (the integrator's cost)
+// and against ZNN on Euler too (both methods on the same integrator).
+void BM_Paired_pece_over_euler(benchmark::State& s) {
+  paired_with_eac<eacik::PaperEacIk>(s, eacik::SolverParams::paper(),
+                                     eacik_bench::paper_euler_params());
+}
+void BM_Paired_znn_euler(benchmark::State& s) {
+  paired_with_eac<eacik::ZnnIk<3, 8>>(s, eacik_bench::paper_euler_params(),
+                                      eacik_bench::paper_euler_params());
+}
+BENCHMARK(BM_Paired_pece_over_euler)
+    ->Name("BM_Paired/eac_paper_over_eac_paper_euler")
+    ->Iterations(2000);
+BENCHMARK(BM_Paired_znn_euler)->Name("BM_Paired/znn_euler_over_eac_paper_euler")->Iterations(2000);
 
 // Percentiles of per-period times [ns] as counters (reorders `ns`).
 void time_counters(benchmark::State& state, std::vector<double>& ns) {

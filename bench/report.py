@@ -76,16 +76,44 @@ def main():
         ("EAC recommended median [us]", t(R) / 1e3, c(R) / 1e3, nan, nan, "<= 2",
          lambda v: v <= 2),
     ]
-    out += ["", "## Targets (ratios judged on the paired run where there is one, else on CPU time)",
-            "", "| quantity | real time | CPU time | paired | callgrind Ir | target | holds |",
-            "|---|---:|---:|---:|---:|---:|---|"]
+    # The same targets for the paper's law on explicit Euler: one evaluation per period instead
+    # of PECE's two. Not the paper's options, so not the targets themselves (docs/performance.md).
+    U = "BM_EacIkStep/paper22_euler"
+    euler_rows = [
+        ("EAC paper Euler / Kinematics", t(U) / t(K), c(U) / c(K),
+         p("eac_paper_euler_over_kinematics"), ir("eac_paper_euler") / ir("kinematics"), "<= 1.5",
+         lambda v: v <= 1.5),
+        ("ZNN Euler / EAC paper Euler", nan, nan, p("znn_euler_over_eac_paper_euler"), nan, ">= 2",
+         lambda v: v >= 2),
+        ("KDL wdls + KDL kinematics / EAC paper Euler", t(D) / t(U), c(D) / c(U),
+         p("kdl_over_eac_paper_euler"), nan, ">= 30", lambda v: v >= 30),
+        ("EAC paper Euler median [us]", t(U) / 1e3, c(U) / 1e3, nan, nan, "<= 1",
+         lambda v: v <= 1),
+        ("EAC paper (PECE) / EAC paper Euler", t(E) / t(U), c(E) / c(U),
+         p("eac_paper_over_eac_paper_euler"), ir("eac_paper") / ir("eac_paper_euler"), "-", None),
+    ]
     show = lambda v: "-" if v != v else f"{v:.2f}"
-    for q, vr, vc, vp, vi, tgt, ok in rows:
-        judged = vp if vp == vp else vc
-        # A run filtered to other benchmarks has no figure to judge: say so, not "no".
-        verdict = "not measured" if judged != judged else ("yes" if ok(judged) else "**no**")
-        out.append(f"| {q} | {show(vr)} | {show(vc)} | {show(vp)} | {show(vi)} | {tgt} | "
-                   f"{verdict} |")
+
+    def target_table(title, table_rows):
+        nonlocal out
+        out += ["", title, "", "| quantity | real time | CPU time | paired | callgrind Ir | target "
+                "| holds |", "|---|---:|---:|---:|---:|---:|---|"]
+        for q, vr, vc, vp, vi, tgt, ok in table_rows:
+            judged = vp if vp == vp else vc
+            # A run filtered to other benchmarks has no figure to judge: say so, not "no".
+            if ok is None:
+                verdict = "-"
+            elif judged != judged:
+                verdict = "not measured"
+            else:
+                verdict = "yes" if ok(judged) else "**no**"
+            out.append(f"| {q} | {show(vr)} | {show(vc)} | {show(vp)} | {show(vi)} | {tgt} | "
+                       f"{verdict} |")
+
+    target_table("## Targets (ratios judged on the paired run where there is one, else on CPU time)",
+                 rows)
+    target_table("## The paper's law on Euler (one evaluation per period; not the paper's "
+                 "options)", euler_rows)
     paired = [(n, e) for n, e in med.items() if n.startswith("BM_Paired/")]
     if paired:
         out += ["", "## Paired runs (the two workloads timed in alternation, blocks of 100 calls)",

@@ -453,6 +453,40 @@ TYPED_TEST(Solver, LimitsHoldUnderHeavyNoise) {
   }
 }
 
+// The paper's law on explicit Euler tracks the Section 4 path better than on the paper's ABM,
+// which evaluates it twice per period (docs/results.md, "The paper's integrator against explicit
+// Euler"): at 40 s with SNR 55 dB (seed 1), eps3 2.17e-3 against 2.47e-3. Also with Euler's gain
+// lowered to ABM's per-period decay, (1 - e^(-k dt)) / dt: 2.24e-3, so it is not a faster law.
+TEST(PaperIntegrator, EulerTracksSection4BetterThanAbm) {
+  using S = eacik::PaperEacIk;
+  const SolverParams abm = SolverParams::paper();
+  SolverParams euler = abm;
+  euler.integrator = eacik::Integrator::Euler;
+  SolverParams matched = euler;
+  matched.gain = (1.0 - std::exp(-abm.gain * abm.dt)) / abm.dt;
+  const S::JointVector posture = eacik::paper::comfort_posture();
+  std::vector<eacik_test::RunMetrics> m;
+  for (const SolverParams& p : {abm, euler, matched}) {
+    eacik::paper::ReferenceNoise noise(eacik::paper::section4, 40.0, p.dt, 55.0, 1);
+    m.push_back(eacik_test::run_path<S>(p, eacik::paper::section4, 40.0, &noise, &posture));
+  }
+  std::cout << std::scientific << std::setprecision(3)
+            << "[ figures  ] Section 4, SNR 55 dB, paper's law, mean e1p / e2p [m] / eps3 at "
+               "theta_c: ABM "
+            << m[0].e1p << " / " << m[0].e2p << " / " << m[0].eps3 << "; Euler " << m[1].e1p
+            << " / " << m[1].e2p << " / " << m[1].eps3 << "; Euler at ABM's decay " << m[2].e1p
+            << " / " << m[2].e2p << " / " << m[2].eps3 << "\n"
+            << std::defaultfloat;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    EXPECT_TRUE(m[i].finite);
+    EXPECT_EQ(m[i].rejected, 0);
+    // The measured margins are 9-17 %; 5 % keeps the claim without resting on the last digit.
+    EXPECT_LT(m[i].eps3, 0.95 * m[0].eps3) << i;
+    EXPECT_LT(m[i].e1p, 0.95 * m[0].e1p) << i;
+    EXPECT_LT(m[i].e2p, 0.95 * m[0].e2p) << i;
+  }
+}
+
 }  // namespace
 
 namespace {
