@@ -65,8 +65,8 @@ BENCHMARK(BM_ZnnStep_paper)->Name("BM_ZnnStep/paper22");
 BENCHMARK(BM_ZnnStep_blockdiag)->Name("BM_ZnnStep/blockdiag");
 BENCHMARK(BM_DlsStep_paper)->Name("BM_DlsStep/paper22");
 
-// The ZNN baselines against EAC-IK, timed in alternation: ratio = ZNN / EAC (EAC-IK with the
-// paper's parameters unless `eac` says otherwise).
+// A baseline against EAC-IK, timed in alternation: ratio = baseline / EAC (EAC-IK with the
+// paper's parameters unless `eac_params` says otherwise).
 template <typename Baseline>
 void paired_with_eac(benchmark::State& state, const eacik::SolverParams& baseline,
                      const eacik::SolverParams& eac_params = eacik::SolverParams::paper()) {
