@@ -17,7 +17,6 @@
 // Everything is deterministic: no clock, no random numbers, no global state between inputs.
 #include <console_bridge/console.h>
 #include <sanitizer/lsan_interface.h>
-#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -36,6 +35,7 @@
 #include "eacik/model.hpp"
 #include "eacik/topology.hpp"
 #include "eacik/urdf.hpp"
+#include "eacik/urdf_interface.hpp"
 
 namespace {
 
@@ -66,7 +66,7 @@ bool urdfdom_accepts(const std::string& xml) {
   console_bridge::useOutputHandler(&silent);
   bool accepted = true;  // if urdfdom throws, let eacik's call below report it
   try {
-    accepted = urdf::parseURDF(xml) != nullptr;
+    accepted = eacik::parse_urdfdom(xml) != nullptr;  // as eacik's loader parses it
   } catch (...) {
   }
   console_bridge::restorePreviousOutputHandler();

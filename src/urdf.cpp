@@ -42,7 +42,7 @@ urdf::ModelInterfaceSharedPtr parse_captured(const std::string& xml, std::string
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr parsed;
   try {
-    parsed = urdf::parseURDF(xml);
+    parsed = parse_urdfdom(xml);
   } catch (...) {
     console_bridge::restorePreviousOutputHandler();
     throw;
@@ -284,7 +284,20 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
                std::move(fixed));
 }
 
+std::shared_ptr<urdf::ModelInterface> parse_urdfdom(const std::string& xml) {
+  std::string padded;
+  padded.reserve(xml.size() + detail::kTinyXmlPadding);
+  padded.append(xml).append(detail::kTinyXmlPadding, '\0');
+  return urdf::parseURDF(padded);
+}
+
 Model load_urdf_string(const std::string& xml) {
+  // XML has no NUL character (XML 1.0, 2.2); urdfdom would read the text only up to the first
+  // one, or, after a multi-byte lead byte, skip over it into what follows.
+  if (const std::size_t nul = xml.find('\0'); nul != std::string::npos) {
+    throw ModelError("not a valid URDF document: a NUL byte at offset " + std::to_string(nul) +
+                     " of " + std::to_string(xml.size()) + " (XML text has none)");
+  }
   std::string messages;
   const urdf::ModelInterfaceSharedPtr parsed = parse_captured(xml, messages);
   if (!parsed) {

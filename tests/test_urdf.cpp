@@ -373,8 +373,40 @@ TEST(Urdf, FuzzerRegressionsLoadSanelyOrThrowModelError) {
       ++rejected;
     }
   }
-  EXPECT_GE(files, 7);
-  EXPECT_GE(rejected, 5);
+  EXPECT_GE(files, 8);
+  EXPECT_GE(rejected, 6);
+}
+
+// urdfdom's parser (TinyXML 2.6) skips a UTF-8 character by the length its lead byte announces,
+// over a NUL too: 0xf3 announces four bytes, so in "a\xf3" NUL "bc\"" the attribute value ends at
+// the quote after the NUL, and the document parses. At the end of a buffer that skip reads past
+// it (a fuzzer finding, fuzz/regressions/tinyxml_utf8_past_the_end.urdf); parse_urdfdom() pads
+// the text with kTinyXmlPadding NULs, and that many stop the same skip.
+TEST(Urdf, Utf8SkipOfTheXmlParserStaysInsideTheText) {
+  const std::string head = "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"a\xf3";
+  const std::string tail = "bc\"/></robot>";
+  {
+    std::string one_nul = head;
+    one_nul.push_back('\0');
+    one_nul += tail;
+    // The upstream behaviour this guards against (should it change, the padding is moot).
+    EXPECT_NE(urdf::parseURDF(one_nul), nullptr);
+  }
+  std::string padded = head;
+  padded.append(eacik::detail::kTinyXmlPadding, '\0');
+  padded += tail;
+  EXPECT_EQ(urdf::parseURDF(padded), nullptr);
+  EXPECT_EQ(eacik::parse_urdfdom(head), nullptr);
+  expect_rejected(head, {"not a valid URDF document"});
+  // XML has no NUL: refused by its offset, whatever follows.
+  std::string with_nul = head;
+  with_nul.push_back('\0');
+  expect_rejected(with_nul + tail, {"NUL byte at offset " + std::to_string(head.size())});
+  expect_rejected(robot(kTwoLinks) + std::string(1, '\0'), {"NUL byte"});
+  // A valid document through parse_urdfdom is the document.
+  const auto parsed = eacik::parse_urdfdom(robot("<link name=\"a\"/>"));
+  ASSERT_NE(parsed, nullptr);
+  EXPECT_EQ(parsed->links_.size(), 1u);
 }
 
 TEST(Urdf, NearlyAlignedAxisKeepsItsTilt) {
