@@ -35,7 +35,11 @@ if(EACIK_SANITIZE)
 endif()
 target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 
-add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp)
+# The library: URDF loading, topology and model, and the precompiled solver instantiations that
+# include/eacik/instances.hpp declares (src/instances/), installed with it so that a user's file
+# that includes the headers does not instantiate the pipeline again.
+file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
+add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp ${EACIK_INSTANCE_SOURCES})
 add_library(eacik::eacik ALIAS eacik)
 target_compile_features(eacik PUBLIC cxx_std_17)
 set_target_properties(eacik PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
@@ -43,21 +47,28 @@ set_target_properties(eacik PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_C
 target_include_directories(eacik PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eacik PUBLIC Eigen3::Eigen urdfdom::urdfdom_model PRIVATE $<BUILD_INTERFACE:eacik_warnings>)
-
-# Common solver instantiations, precompiled once for the project's own tests, examples and
-# benchmarks (not installed: users instantiate the header templates with their own flags).
 # EIGEN_RUNTIME_NO_MALLOC arms Eigen's allocation check (an eigen_assert, so nothing where NDEBUG
-# is defined); with it, a build without NDEBUG (the `asan` preset) runs the no-allocation tests on
-# these same instances instead of compiling the solvers once more.
-# eacik_add_instances(name sources...): a library of such instances; every one carries the same
-# definitions, which the code that links it must share.
+# is defined) in the project's own build, for its no-allocation tests; every project target shares
+# it through eacik (one definition everywhere), installed users do not get it.
+target_compile_definitions(eacik PUBLIC $<BUILD_INTERFACE:EIGEN_RUNTIME_NO_MALLOC>)
+
+# The paper's trajectories and posture (paper/eacik/paper.hpp), for the reproductions, tests and
+# benchmarks: not part of the installed library.
+add_library(eacik_paper INTERFACE)
+target_include_directories(eacik_paper INTERFACE ${PROJECT_SOURCE_DIR}/paper)
+target_link_libraries(eacik_paper INTERFACE eacik)
+
+# What the project's own tests, examples and benchmarks link: the library and the paper's part.
+add_library(eacik_instances INTERFACE)
+target_link_libraries(eacik_instances INTERFACE eacik eacik_paper)
+
+# eacik_add_instances(name sources...): a static library of solver instantiations compiled with
+# other flags (the no-allocation tests' copies without NDEBUG); it carries the same definitions as
+# eacik, which the code that links it shares.
 function(eacik_add_instances name)
   add_library(${name} STATIC ${ARGN})
-  target_link_libraries(${name} PUBLIC eacik PRIVATE eacik_warnings)
-  target_compile_definitions(${name} PUBLIC EACIK_EXTERN_TEMPLATES EIGEN_RUNTIME_NO_MALLOC)
+  target_link_libraries(${name} PUBLIC eacik eacik_paper PRIVATE eacik_warnings)
 endfunction()
-file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
-eacik_add_instances(eacik_instances ${EACIK_INSTANCE_SOURCES})
 
 # Where the shipped models are, for examples and tests run from the build tree.
 set(EACIK_MODEL_DIR "${PROJECT_SOURCE_DIR}/models" CACHE PATH "Directory of the URDF models used by tests and examples")

@@ -40,7 +40,7 @@ const Scenario& paper_scenario();
 /// instead of PECE's two. Not the paper's options; it separates an evaluation from the integrator.
 inline eacik::SolverParams paper_euler_params() {
   eacik::SolverParams p = eacik::SolverParams::paper();
-  p.integrator = eacik::Integrator::Euler;
+  p.integration.scheme = eacik::Integrator::Euler;
   return p;
 }
 

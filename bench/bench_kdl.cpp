@@ -116,7 +116,7 @@ class KdlAlongPath {
   KDL::JntArray q_, qdot_, q_start_;
   std::array<KDL::Jacobian, 2> J_;
   KDL::Twists twists_;
-  const double gain_ = eacik::SolverParams::paper().gain, dt_ = eacik_bench::kDt;
+  const double gain_ = eacik::SolverParams::paper().task.gain, dt_ = eacik_bench::kDt;
   std::size_t i_ = 0;
 };
 

@@ -44,15 +44,15 @@ const SolveInputs& solve_inputs() {
       a[k] << ref.linear_velocity, ref.angular_velocity;
       a[k] -= tips[k]->jacobian.leftCols<3>() * x.torso_velocity;
       out.S.block<6, 8>(6 * k, 8 * k) = tips[k]->jacobian.rightCols<8>();
-      out.rhs.segment<6>(6 * k) = a[k] + p.gain * E[k];
+      out.rhs.segment<6>(6 * k) = a[k] + p.task.gain * E[k];
     }
-    const double mp = p.position_weight, ma = p.orientation_weight;
+    const double mp = p.task.position_weight, ma = p.task.orientation_weight;
     const Eigen::Vector3d eps(eacik::weighted_norm<double>(E[0], mp, ma),
                               eacik::weighted_norm<double>(E[1], mp, ma),
                               eacik::weighted_norm<double>(E[0] - E[1], mp, ma));
-    const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.gamma);
+    const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.task.gamma);
     out.V = eacik::cost_vector<double>(lambda, eps);
-    const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.gamma);
+    const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.task.gamma);
     const Vector6 n1 = eacik::normalized_gradient<double>(E[0], eps[0], mp, ma);
     const Vector6 n2 = eacik::normalized_gradient<double>(E[1], eps[1], mp, ma);
     const Vector6 n12 = eacik::normalized_gradient<double>(E[0] - E[1], eps[2], mp, ma);
@@ -73,7 +73,7 @@ void BM_SolveOnly_reduced3x3(benchmark::State& state) {
     benchmark::DoNotOptimize(in.V);
     benchmark::DoNotOptimize(in.W);
     const auto res = eacik::reduced_control_law<double>(
-        in.N, in.V, in.W, in.u, p.gain, p.reduced_singular_threshold, p.reduced_max_damping, rate);
+        in.N, in.V, in.W, in.u, p.task.gain, p.eac.singular_threshold, p.eac.max_damping, rate);
     benchmark::DoNotOptimize(res);
     benchmark::DoNotOptimize(rate);
   }

@@ -34,7 +34,7 @@ void step_along_path(benchmark::State& state, const eacik::SolverParams& params)
 
 eacik::SolverParams block_diagonal() {
   eacik::SolverParams p = eacik::SolverParams::paper();
-  p.block_diagonal = true;
+  p.znn.block_diagonal = p.dls.block_diagonal = true;
   return p;
 }
 
@@ -100,6 +100,51 @@ BENCHMARK(BM_Paired_pece_over_euler)
     ->Iterations(2000);
 BENCHMARK(BM_Paired_znn_euler)->Name("BM_Paired/znn_euler_over_eac_paper_euler")->Iterations(2000);
 
+// The limit-aware solve against limits applied after the solve (the paper's way), timed in
+// alternation: on the Section 4 path, where no limit binds, and on the same path with every joint
+// capped at 0.3 rad/s, where speed limits bind in most periods.
+eacik::SolverParams limits_after_solve(eacik::SolverParams p) {
+  p.limits.saturate_in_solve = false;
+  return p;
+}
+eacik::SolverParams slow_joints(eacik::SolverParams p) {
+  p.limits.max_joint_speed = 0.3;
+  return p;
+}
+void BM_Paired_limits_eac(benchmark::State& s) {
+  const eacik::SolverParams p = eacik::SolverParams::recommended();
+  paired_with_eac<eacik::PaperEacIk>(s, p, limits_after_solve(p));
+}
+void BM_Paired_limits_eac_binding(benchmark::State& s) {
+  const eacik::SolverParams p = slow_joints(eacik::SolverParams::recommended());
+  paired_with_eac<eacik::PaperEacIk>(s, p, limits_after_solve(p));
+}
+template <typename Solver>
+void paired_limits(benchmark::State& state, const eacik::SolverParams& p) {
+  PathRunner<Solver> after(eacik_bench::paper_scenario(), limits_after_solve(p));
+  PathRunner<Solver> inside(eacik_bench::paper_scenario(), p);
+  eacik_bench::paired(
+      state, [&] { eacik_bench::step_once(after); }, [&] { eacik_bench::step_once(inside); });
+}
+void BM_Paired_limits_znn(benchmark::State& s) {
+  paired_limits<eacik::ZnnIk<3, 8>>(s, eacik::SolverParams::recommended());
+}
+void BM_Paired_limits_znn_binding(benchmark::State& s) {
+  paired_limits<eacik::ZnnIk<3, 8>>(s, slow_joints(eacik::SolverParams::recommended()));
+}
+BENCHMARK(BM_Paired_limits_eac)
+    ->Name("BM_Paired/eac_limits_in_solve_over_after/section4")
+    ->Iterations(2000);
+BENCHMARK(BM_Paired_limits_eac_binding)
+    ->Name("BM_Paired/eac_limits_in_solve_over_after/binding")
+    ->Iterations(2000);
+BENCHMARK(BM_Paired_limits_znn)
+    ->Name("BM_Paired/znn_limits_in_solve_over_after/section4")
+    ->Iterations(2000);
+BENCHMARK(BM_Paired_limits_znn_binding)
+    ->Name("BM_Paired/znn_limits_in_solve_over_after/binding")
+    ->Iterations(2000);
+
 // Percentiles of per-period times [ns] as counters (reorders `ns`).
 void time_counters(benchmark::State& state, std::vector<double>& ns) {
   if (ns.empty()) return;
@@ -138,11 +183,11 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
       ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
       const auto& d = run.output().diagnostics;
       substeps += d.substeps;
-      substepped += d.substeps > params.substeps ? 1 : 0;
+      substepped += d.substeps > params.integration.substeps ? 1 : 0;
       // How often each condition of step()'s adaptive sub-stepping holds at the start of the
       // period (the rank condition sub-steps only with a large correction as well).
-      rank_trigger += std::sqrt(d.min_singular) < params.substep_singular ? 1 : 0;
-      error_trigger += d.eps.maxCoeff() > params.substep_error ? 1 : 0;
+      rank_trigger += std::sqrt(d.min_eigenvalue) < params.integration.substep_singular ? 1 : 0;
+      error_trigger += d.eps.maxCoeff() > params.integration.substep_error ? 1 : 0;
       wrapped = run.advance();
     }
   }

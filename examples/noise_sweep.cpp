@@ -1,4 +1,4 @@
-// Fig. 6a of the paper (method.md §6): the Section 4 run at SNR 15, 25, 35, 45, 55 dB.
+// Fig. 6a of the paper (docs/method.md §10): the Section 4 run at SNR 15, 25, 35, 45, 55 dB.
 #include "common/reproduction.hpp"
 
 int main(int argc, char** argv) {

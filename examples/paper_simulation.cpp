@@ -1,4 +1,4 @@
-// The paper's Section 4 simulation (method.md §6): the 22-DOF robot, 40 s at 1 kHz, SNR 55 dB on
+// The paper's Section 4 simulation (docs/method.md §10): the 22-DOF robot, 40 s at 1 kHz, SNR 55 dB on
 // the pose references, four methods side by side; Table 1 and the time series of Figs. 4-5.
 #include "common/reproduction.hpp"
 
@@ -6,7 +6,7 @@ int main(int argc, char** argv) {
   repro::TableProgram p;
   p.name = "paper_simulation";
   p.description =
-      "Section 4 run of the paper (method.md §6): eac_paper (SolverParams::paper()),\n"
+      "Section 4 run of the paper (docs/method.md §10): eac_paper (SolverParams::paper()),\n"
       "eac_recommended (SolverParams::recommended()), znn and dls (paper parameters), each from a\n"
       "static solve at t = 0. Errors against the clean reference at t + dt, at theta_c\n"
       "(table1.csv) and at theta (table1_theta.csv); series_<method>.csv every 10th sample.\n";

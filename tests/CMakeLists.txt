@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
-# One executable per file. INSTANCES: the precompiled solver instantiations to link (default
-# eacik_instances; never two such libraries in one target: their symbols are weak, so the linker
-# would keep either copy without a word).
+# One executable per file. INSTANCES: the solver instantiations to link (default eacik_instances,
+# the library's own; another library of them comes first on the link line, so that its copies are
+# the ones used).
 function(eacik_add_test name)
   cmake_parse_arguments(ARG "" "INSTANCES" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_INSTANCES)
@@ -25,26 +25,28 @@ eacik_add_test(test_orientation SOURCES test_orientation.cpp)
 eacik_add_test(test_eac_pieces SOURCES test_eac_pieces.cpp)
 eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
+eacik_add_test(test_pipeline SOURCES test_pipeline.cpp)
 eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 # The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
-# eacik_instances carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where the
-# build defines NDEBUG (Release; any configuration of a multi-configuration generator) they link
-# their own instances of the solver types they use, compiled without NDEBUG
-# (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing).
+# the project's build carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where
+# the build defines NDEBUG (Release; any configuration of a multi-configuration generator) they
+# link their own instances of the solver types they use, compiled without NDEBUG
+# (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing). malloc_check.cpp says
+# whether the check is armed, compiled as those instances are.
 get_property(multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 set(build_flags " ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ")
 if(multi_config OR build_flags MATCHES " [-/]D *NDEBUG(=[^ ]*)? ")
-  set(checked_types eac_fixed eac_euler_fixed znn_fixed eac_dynamic dls_dynamic malloc_check)
+  set(checked_types eac_fixed eac_euler_fixed znn_fixed eac_dynamic dls_dynamic)
   list(TRANSFORM checked_types PREPEND ${PROJECT_SOURCE_DIR}/src/instances/)
   list(TRANSFORM checked_types APPEND .cpp)
-  eacik_add_instances(eacik_instances_checked ${checked_types})
+  eacik_add_instances(eacik_instances_checked ${checked_types} malloc_check.cpp)
   target_compile_options(eacik_instances_checked PRIVATE -UNDEBUG)
-  set(no_alloc_instances eacik_instances_checked)
 else()
-  set(no_alloc_instances eacik_instances)
+  eacik_add_instances(eacik_instances_checked malloc_check.cpp)
 endif()
+set(no_alloc_instances eacik_instances_checked)
 eacik_add_test(test_no_alloc INSTANCES ${no_alloc_instances}
                SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
 # The solver in float (instantiated here: the precompiled instances are double only).

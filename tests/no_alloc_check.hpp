@@ -24,10 +24,10 @@ void expect_no_allocation() {
   using Scalar = typename S::Vector3::Scalar;
   const auto& robot = eacik_test::PaperRobot::get();
   eacik::SolverParams task_weighted = eacik::SolverParams::recommended();
-  task_weighted.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
+  task_weighted.eac.inverse = eacik::ReducedInverse::TaskWeighted;
   for (eacik::SolverParams p :
        {eacik::SolverParams::paper(), eacik::SolverParams::recommended(), task_weighted}) {
-    p.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
+    p.secondary.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
     S ik(robot.model, robot.topo, p);
     const typename S::JointVector posture = eacik::paper::comfort_posture().cast<Scalar>();
     typename S::ArmVector q1 = posture.head(8), q2 = posture.tail(8);
@@ -43,7 +43,8 @@ void expect_no_allocation() {
     auto in = ik.make_input();
     auto out = ik.make_output();
     typename S::JointVector user = S::JointVector::Constant(16, Scalar(0.01));
-    in.secondary = &user;
+    in.secondary = user;
+    in.use_secondary = true;
     eacik::paper::ReferenceNoise noise(eacik::paper::section4, 10.0, 1e-3, 35.0, 7);
     std::vector<eacik::PoseReference<Scalar>> refs(2 * 10000);
     std::vector<Eigen::Matrix<Scalar, 3, 1>> torso_q(10000), torso_qd(10000);

@@ -73,7 +73,7 @@ RunMetrics run_path(const eacik::SolverParams& params, RefFn reference, double d
   const typename Solver::JointVector& lo = ik.lower_limit();
   const typename Solver::JointVector& hi = ik.upper_limit();
   const typename Solver::JointVector& vmax = ik.speed_limit();
-  const double mp = params.position_weight, ma = params.orientation_weight;
+  const double mp = params.task.position_weight, ma = params.task.orientation_weight;
   for (long i = 0; i < n; ++i) {
     const double t = i * dt;
     eacik::paper::torso(t, qb, qbd);

@@ -35,10 +35,10 @@ void stress_one(unsigned seed, long periods, Totals& totals) {
   eacik::SolverParams p = std::uniform_int_distribution<int>(0, 1)(rng)
                               ? eacik::SolverParams::recommended()
                               : eacik::SolverParams::paper();
-  p.gamma = std::pow(10.0, 3 * u(rng));      // 1e-3 .. 1e3
-  p.gain = 10 + 140 * (0.5 + 0.5 * u(rng));  // 10 .. 150
-  p.limit_avoidance_gain = u(rng) > 0 ? 0.5 : 0.0;
-  p.max_joint_speed = 0.5 + 4.5 * (0.5 + 0.5 * u(rng));
+  p.task.gamma = std::pow(10.0, 3 * u(rng));      // 1e-3 .. 1e3
+  p.task.gain = 10 + 140 * (0.5 + 0.5 * u(rng));  // 10 .. 150
+  p.secondary.limit_avoidance_gain = u(rng) > 0 ? 0.5 : 0.0;
+  p.limits.max_joint_speed = 0.5 + 4.5 * (0.5 + 0.5 * u(rng));
   S ik(model, topo, p);
   const auto& kin = ik.kinematics();
   auto in = ik.make_input();

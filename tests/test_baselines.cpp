@@ -30,11 +30,11 @@ typename S::Input tracking_input(const S& ik, double t) {
 TEST(Baselines, BlockDiagonalSolveEqualsTheStackedOne) {
   const auto& robot = eacik_test::PaperRobot::get();
   for (const auto mode : {eacik::DampingMode::Constant, eacik::DampingMode::Adaptive}) {
-    SolverParams p;
-    p.integrator = eacik::Integrator::Euler;
-    p.dls_mode = mode;
+    SolverParams p = SolverParams::paper();
+    p.integration.scheme = eacik::Integrator::Euler;
+    p.dls.mode = mode;
     SolverParams pb = p;
-    pb.block_diagonal = true;
+    pb.znn.block_diagonal = pb.dls.block_diagonal = true;
     eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, p), znn_b(robot.model, robot.topo, pb);
     eacik::DlsIk<3, 8> dls(robot.model, robot.topo, p), dls_b(robot.model, robot.topo, pb);
     const eacik::ZnnIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
@@ -60,8 +60,8 @@ TEST(Baselines, BlockDiagonalSolveEqualsTheStackedOne) {
 // with a small error and static references, each arm's error shrinks by about (1 - k dt).
 TEST(Baselines, ZnnContractsTheStackedError) {
   const auto& robot = eacik_test::PaperRobot::get();
-  SolverParams p;
-  p.integrator = eacik::Integrator::Euler;
+  SolverParams p = SolverParams::paper();
+  p.integration.scheme = eacik::Integrator::Euler;
   eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, p);
   const eacik::ZnnIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
   znn.reset(q0.head<8>(), q0.tail<8>());
@@ -77,8 +77,8 @@ TEST(Baselines, ZnnContractsTheStackedError) {
   znn.step(in, out);  // error measured at the start
   const double e0 = out.diagnostics.eps[0], f0 = out.diagnostics.eps[1];
   znn.step(in, out);  // ... and after one step
-  EXPECT_NEAR(out.diagnostics.eps[0] / e0, 1 - p.gain * p.dt, 0.01);
-  EXPECT_NEAR(out.diagnostics.eps[1] / f0, 1 - p.gain * p.dt, 0.01);
+  EXPECT_NEAR(out.diagnostics.eps[0] / e0, 1 - p.task.gain * p.dt, 0.01);
+  EXPECT_NEAR(out.diagnostics.eps[1] / f0, 1 - p.task.gain * p.dt, 0.01);
 }
 
 // A constant DLS damping is the law itself, not a sign of rank loss: an ordinary 2 cm transient
@@ -86,8 +86,8 @@ TEST(Baselines, ZnnContractsTheStackedError) {
 TEST(Baselines, ConstantDlsDampingIsNotDegraded) {
   const auto& robot = eacik_test::PaperRobot::get();
   for (const auto mode : {eacik::DampingMode::Constant, eacik::DampingMode::Adaptive}) {
-    SolverParams p;
-    p.dls_mode = mode;
+    SolverParams p = SolverParams::paper();
+    p.dls.mode = mode;
     eacik::DlsIk<3, 8> dls(robot.model, robot.topo, p);
     const eacik::DlsIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
     dls.reset(q0.head<8>(), q0.tail<8>());
@@ -116,11 +116,11 @@ TEST(Baselines, ConstantDlsDampingIsNotDegraded) {
 TEST(Baselines, TaskWeightedEacIkWithVanishingGammaIsZnn) {
   const auto& robot = eacik_test::PaperRobot::get();
   SolverParams pe = SolverParams::paper();
-  pe.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
-  pe.feedforward = true;
-  pe.arm_damping = 0.0;
-  pe.gamma = 1e-9;
-  pe.reduced_max_damping = 0.0;
+  pe.eac.inverse = eacik::ReducedInverse::TaskWeighted;
+  pe.secondary.feedforward = true;
+  pe.secondary.arm_damping = 0.0;
+  pe.task.gamma = 1e-9;
+  pe.eac.max_damping = 0.0;
   eacik::EacIk<3, 8> eac(robot.model, robot.topo, pe);
   eacik::ZnnIk<3, 8> znn(robot.model, robot.topo, SolverParams::paper());
   eacik::EacIk<3, 8>::JointVector q0 = eacik::paper::comfort_posture();
@@ -160,7 +160,7 @@ TEST(Baselines, TaskWeightedEacIkWithVanishingGammaIsZnn) {
 TEST(Baselines, TrackTheSection4PathWithinTheLimits) {
   const eacik::ZnnIk<3, 8>::JointVector posture = eacik::paper::comfort_posture();
   SolverParams power = SolverParams::paper();
-  power.activation = eacik::Activation::PowerSigmoid;
+  power.znn.activation = eacik::Activation::PowerSigmoid;
   const auto znn = eacik_test::run_path<eacik::ZnnIk<3, 8>>(
       SolverParams::paper(), eacik::paper::section4, 10.0, nullptr, &posture);
   const auto znn_ps = eacik_test::run_path<eacik::ZnnIk<3, 8>>(power, eacik::paper::section4, 10.0,

@@ -448,81 +448,99 @@ TEST(Shaper, FloatCommandsRestExactlyOnAHeldInput) {
 template <typename Scalar = double>
 void expect_invalid(const eacik::SolverParams& p, const std::string& needle) {
   try {
-    p.validate<Scalar>();
+    p.validate_all<Scalar>();
     ADD_FAILURE() << "expected ParameterError naming " << needle;
   } catch (const eacik::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
 
-TEST(Params, DefaultsAreThePapersAndValid) {
-  const eacik::SolverParams p;
-  EXPECT_EQ(p.position_weight, 1.0);
-  EXPECT_EQ(p.orientation_weight, 0.5);
-  EXPECT_EQ(p.gamma, 100.0);
-  EXPECT_EQ(p.gain, 150.0);
-  EXPECT_EQ(p.shaper_damping, 2.0);
-  EXPECT_EQ(p.shaper_frequency, 30.0);
+TEST(Params, PaperSettingsAreThePapersAndValid) {
+  const eacik::SolverParams p = eacik::SolverParams::paper();
+  EXPECT_EQ(p.task.position_weight, 1.0);
+  EXPECT_EQ(p.task.orientation_weight, 0.5);
+  EXPECT_EQ(p.task.gamma, 100.0);
+  EXPECT_EQ(p.task.gain, 150.0);
+  EXPECT_EQ(p.shaper.damping, 2.0);
+  EXPECT_EQ(p.shaper.frequency, 30.0);
   EXPECT_EQ(p.dt, 1e-3);
   EXPECT_NO_THROW(p.validate());
   EXPECT_NO_THROW(eacik::SolverParams::recommended().validate());
+  EXPECT_EQ(p.integration.scheme, eacik::Integrator::AdamsBashforthMoulton);
+  EXPECT_EQ(p.eac.inverse, eacik::ReducedInverse::MinimumNorm);
+  EXPECT_FALSE(p.secondary.feedforward);
+  EXPECT_EQ(p.secondary.posture_gain, 0.0);
+}
+
+// Default-constructed parameters are the recommended configuration; the paper's are explicit.
+TEST(Params, DefaultsAreTheRecommendedConfiguration) {
+  const eacik::SolverParams d, r = eacik::SolverParams::recommended();
+  EXPECT_EQ(d.integration.scheme, eacik::Integrator::Euler);
+  EXPECT_TRUE(d.integration.matched_decay);
+  EXPECT_EQ(d.integration.max_substeps, 10);
+  EXPECT_EQ(d.eac.inverse, eacik::ReducedInverse::TaskWeighted);
+  EXPECT_TRUE(d.secondary.feedforward);
+  EXPECT_EQ(d.secondary.posture_gain, 2.0);
+  EXPECT_TRUE(d.limits.saturate_in_solve);
+  EXPECT_EQ(d.integration.scheme, r.integration.scheme);
+  EXPECT_NO_THROW(d.validate_all());
 }
 
 TEST(Params, ValidateNamesTheBadFieldAndValue) {
   const auto with = [](auto change) {
-    eacik::SolverParams p;
+    eacik::SolverParams p = eacik::SolverParams::paper();
     change(p);
     return p;
   };
-  expect_invalid(with([](auto& p) { p.gamma = 0; }), "gamma = 0");
-  expect_invalid(with([](auto& p) { p.substep_stall_error = -1e-5; }),
+  expect_invalid(with([](auto& p) { p.task.gamma = 0; }), "task.gamma = 0");
+  expect_invalid(with([](auto& p) { p.integration.substep_stall_error = -1e-5; }),
                  "substep_stall_error = -1e-05");
-  expect_invalid(with([](auto& p) { p.substep_stall_error = std::nan(""); }),
+  expect_invalid(with([](auto& p) { p.integration.substep_stall_error = std::nan(""); }),
                  "substep_stall_error = nan");
-  expect_invalid(with([](auto& p) { p.gamma = -1; }), "gamma = -1");
-  expect_invalid(with([](auto& p) { p.gain = 0; }), "gain = 0");
-  expect_invalid(with([](auto& p) { p.shaper_damping = -2; }), "shaper_damping = -2");
-  expect_invalid(with([](auto& p) { p.shaper_frequency = 0; }), "shaper_frequency = 0");
-  expect_invalid(with([](auto& p) { p.position_weight = 0; }), "position_weight = 0");
-  expect_invalid(with([](auto& p) { p.orientation_weight = -0.5; }), "orientation_weight = -0.5");
+  expect_invalid(with([](auto& p) { p.task.gamma = -1; }), "gamma = -1");
+  expect_invalid(with([](auto& p) { p.task.gain = 0; }), "gain = 0");
+  expect_invalid(with([](auto& p) { p.shaper.damping = -2; }), "shaper.damping = -2");
+  expect_invalid(with([](auto& p) { p.shaper.frequency = 0; }), "shaper.frequency = 0");
+  expect_invalid(with([](auto& p) { p.task.position_weight = 0; }), "position_weight = 0");
+  expect_invalid(with([](auto& p) { p.task.orientation_weight = -0.5; }), "orientation_weight = -0.5");
   expect_invalid(with([](auto& p) { p.dt = 0; }), "dt = 0");
   expect_invalid(with([](auto& p) { p.dt = -1e-3; }), "dt = -0.001");
   expect_invalid(with([](auto& p) { p.dt = 10; }), "dt = 10");
   // One rounding above 1 s, not "dt = 1: must be at most 1 s" (ten digits were printed).
   expect_invalid(with([](auto& p) { p.dt = std::nextafter(1.0, 2.0); }),
                  "dt = 1.0000000000000002: must be at most 1 s");
-  expect_invalid(with([](auto& p) { p.gamma = std::nan(""); }), "gamma = nan");
-  expect_invalid(with([](auto& p) { p.substeps = 0; }), "substeps = 0");
-  expect_invalid(with([](auto& p) { p.max_substeps = 8; }), "max_substeps = 8");
-  expect_invalid(with([](auto& p) { p.max_joint_speed = 0; }), "max_joint_speed = 0");
+  expect_invalid(with([](auto& p) { p.task.gamma = std::nan(""); }), "gamma = nan");
+  expect_invalid(with([](auto& p) { p.integration.substeps = 0; }), "substeps = 0");
+  expect_invalid(with([](auto& p) { p.integration.max_substeps = 8; }), "integration.max_substeps = 8");
+  expect_invalid(with([](auto& p) { p.limits.max_joint_speed = 0; }), "max_joint_speed = 0");
   expect_invalid(with([](auto& p) { p.input_limit = -1; }), "input_limit = -1");
   expect_invalid(with([](auto& p) { p.input_limit = std::nan(""); }), "input_limit = nan");
   // Positive and finite, but beyond what the shaper's discretization over dt can represent.
-  expect_invalid(with([](auto& p) { p.shaper_frequency = 1e200; }), "shaper_frequency = 1e+200");
-  expect_invalid(with([](auto& p) { p.shaper_frequency = 1e8; }), "shaper_frequency = 100000000");
+  expect_invalid(with([](auto& p) { p.shaper.frequency = 1e200; }), "shaper.frequency = 1e+200");
+  expect_invalid(with([](auto& p) { p.shaper.frequency = 1e8; }), "shaper.frequency = 100000000");
   expect_invalid(with([](auto& p) {
-                   p.shaper_damping = 1e300;
-                   p.shaper_frequency = 1e3;
+                   p.shaper.damping = 1e300;
+                   p.shaper.frequency = 1e3;
                  }),
                  "shaper's discretization");
-  EXPECT_NO_THROW(with([](auto& p) { p.shaper_frequency = 3e4; }).validate());  // omega dt = 30
+  EXPECT_NO_THROW(with([](auto& p) { p.shaper.frequency = 3e4; }).validate());  // omega dt = 30
   // Enumerators that are not one of the enum's values (a cast from a bad integer).
-  expect_invalid(with([](auto& p) { p.integrator = static_cast<eacik::Integrator>(7); }),
-                 "integrator = 7");
-  expect_invalid(with([](auto& p) { p.activation = static_cast<eacik::Activation>(-1); }),
-                 "activation = -1");
-  expect_invalid(with([](auto& p) { p.dls_mode = static_cast<eacik::DampingMode>(2); }),
-                 "dls_mode = 2");
-  expect_invalid(with([](auto& p) { p.reduced_inverse = static_cast<eacik::ReducedInverse>(9); }),
-                 "reduced_inverse = 9");
+  expect_invalid(with([](auto& p) { p.integration.scheme = static_cast<eacik::Integrator>(7); }),
+                 "integration.scheme = 7");
+  expect_invalid(with([](auto& p) { p.znn.activation = static_cast<eacik::Activation>(-1); }),
+                 "znn.activation = -1");
+  expect_invalid(with([](auto& p) { p.dls.mode = static_cast<eacik::DampingMode>(2); }),
+                 "dls.mode = 2");
+  expect_invalid(with([](auto& p) { p.eac.inverse = static_cast<eacik::ReducedInverse>(9); }),
+                 "eac.inverse = 9");
   // e^p of a metre-scale error overflowed to a numerical failure in every period with p = 1e4.
-  expect_invalid(with([](auto& p) { p.power_sigmoid_exponent = 16; }),
+  expect_invalid(with([](auto& p) { p.znn.power_sigmoid_exponent = 16; }),
                  "power_sigmoid_exponent = 16");
-  EXPECT_NO_THROW(with([](auto& p) { p.power_sigmoid_exponent = 15; }).validate());
+  EXPECT_NO_THROW(with([](auto& p) { p.znn.power_sigmoid_exponent = 15; }).validate());
   // "Never" is a valid threshold.
   EXPECT_NO_THROW(with([](auto& p) {
                     p.degraded_error = std::numeric_limits<double>::infinity();
-                    p.substep_error = std::numeric_limits<double>::infinity();
+                    p.integration.substep_error = std::numeric_limits<double>::infinity();
                   }).validate());
   expect_invalid(with([](auto& p) { p.degraded_error = std::nan(""); }), "degraded_error = nan");
 }
@@ -536,14 +554,14 @@ TEST(Params, GainBeyondTheIntegratorsStabilityIsRefused) {
   expect_invalid(p, "stability bound 0.947");
   p.dt = 6e-3;  // k dt = 0.9
   EXPECT_NO_THROW(p.validate());
-  p.substeps = p.max_substeps = 2;  // k h = 0.45 with h = dt / 2
+  p.integration.substeps = p.integration.max_substeps = 2;  // k h = 0.45 with h = dt / 2
   p.dt = 0.012;
   EXPECT_NO_THROW(p.validate());
   eacik::SolverParams e = eacik::SolverParams::paper();
-  e.integrator = eacik::Integrator::Euler;
+  e.integration.scheme = eacik::Integrator::Euler;
   e.dt = 0.02;  // k dt = 3
   expect_invalid(e, "stability bound 2");
-  e.matched_decay = true;  // every step decays by e^(-k h), whatever k h
+  e.integration.matched_decay = true;  // every step decays by e^(-k h), whatever k h
   EXPECT_NO_THROW(e.validate());
 }
 
@@ -551,8 +569,8 @@ TEST(Params, GainBeyondTheIntegratorsStabilityIsRefused) {
 // Ok (a float solver at dt = 1e-9 moved no joint in 10 000 periods): refused, per scalar type.
 TEST(Params, StepsBelowTheScalarsResolutionAreRefused) {
   eacik::SolverParams p = eacik::SolverParams::recommended();  // k = 150, max_substeps = 10
-  ASSERT_EQ(p.gain, 150.0);
-  ASSERT_EQ(p.max_substeps, 10);
+  ASSERT_EQ(p.task.gain, 150.0);
+  ASSERT_EQ(p.integration.max_substeps, 10);
   EXPECT_NO_THROW(p.validate<float>());
   p.dt = 1e-7;  // k dt / 10 = 1.5e-6: 6.8e9 rounding units of double, 13 of float
   EXPECT_NO_THROW(p.validate<double>());
@@ -565,21 +583,21 @@ TEST(Params, StepsBelowTheScalarsResolutionAreRefused) {
   p.dt = 1e-5;
   EXPECT_NO_THROW(p.validate<double>());
   expect_invalid<float>(p, "shaper's slowest decay per period (8.038 rad/s");
-  p.shaper_frequency = 60;  // 16.1 rad/s * 1e-5
+  p.shaper.frequency = 60;  // 16.1 rad/s * 1e-5
   EXPECT_NO_THROW(p.validate<float>());
   // An underdamped shaper decays at xi w.
   p.dt = 1e-3;
-  p.shaper_damping = 1e-3;
-  p.shaper_frequency = 30;  // 0.03 rad/s * 1e-3 = 3e-5
+  p.shaper.damping = 1e-3;
+  p.shaper.frequency = 30;  // 0.03 rad/s * 1e-3 = 3e-5
   EXPECT_NO_THROW(p.validate<double>());
   expect_invalid<float>(p, "(0.03 rad/s");
 }
 
 // Parameters are validated in double; a float solver must also be able to hold them.
 TEST(Params, FloatSolversRefuseValuesFloatCannotHold) {
-  eacik::SolverParams p;
+  eacik::SolverParams p = eacik::SolverParams::paper();
   EXPECT_NO_THROW(p.validate<float>());
-  p.gamma = 1e39;  // finite in double, inf in float: every period would be rejected
+  p.task.gamma = 1e39;  // finite in double, inf in float: every period would be rejected
   EXPECT_NO_THROW(p.validate<double>());
   try {
     p.validate<float>();
@@ -588,9 +606,9 @@ TEST(Params, FloatSolversRefuseValuesFloatCannotHold) {
     EXPECT_NE(std::string(e.what()).find("gamma = 1e+39"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("scalar type"), std::string::npos) << e.what();
   }
-  p.gamma = 100;
-  p.reduced_singular_threshold = 1e-50;  // positive in double, 0 in float
-  EXPECT_THROW(p.validate<float>(), eacik::ParameterError);
+  p.task.gamma = 100;
+  p.eac.singular_threshold = 1e-50;  // positive in double, 0 in float
+  EXPECT_THROW(p.validate_all<float>(), eacik::ParameterError);
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ TEST(FloatSolver, TracksTheSection4PathAsDoubleDoes) {
   const FloatEac::JointVector posture_f = posture.cast<float>();
   struct Case {
     const char* name;
-    SolverParams params;
+    SolverParams params = SolverParams::paper();
     double tolerance;  // relative, on each mean error
   };
   for (const Case& c :

@@ -119,7 +119,8 @@ TEST(Hostile, EveryNonFiniteFieldIsRejectedAndTheCommandHeld) {
     S::JointVector secondary = S::JointVector::Zero();
     secondary[5] = bad;
     S::Input in = rig.in;
-    in.secondary = &secondary;
+    in.secondary = secondary;
+    in.use_secondary = true;
     ASSERT_EQ(rig.ik.step(in, rig.out), StepStatus::RejectedInput);
     ASSERT_EQ(rig.out.diagnostics.input_fault, InputFault::Secondary);
     ++rejected;
@@ -209,7 +210,7 @@ TEST(Hostile, WrongSizedOutputStopsTheShaperToo) {
 // step rejects the period instead of writing NaN diagnostics.
 TEST(Hostile, OverflowingErrorNormsAreRejected) {
   SolverParams p = SolverParams::paper();
-  p.gamma = 1e308;
+  p.task.gamma = 1e308;
   Rig rig(p);
   const S::JointVector held = rig.ik.position();  // at rest there since reset()
   rig.in.reference[0].position += Eigen::Vector3d(1e4, 0.0, 0.0);
@@ -232,7 +233,7 @@ TEST(Hostile, UnreachableReferenceStretchesWithinTheLimitsAndSaysSo) {
     }
     rig.in.reference[1].position += Eigen::Vector3d(1.0, -1.0, 0.5);  // ~1.5 m beyond reach
     rig.run_checked(3000);
-    std::cout << "[ figures  ] unreachable, " << (p.feedforward ? "recommended" : "paper")
+    std::cout << "[ figures  ] unreachable, " << (p.secondary.feedforward ? "recommended" : "paper")
               << ": final status " << eacik::to_string(rig.out.status) << ", eps2 "
               << rig.out.diagnostics.eps[1] << ", damped " << rig.out.diagnostics.flags.damped
               << ", velocity-limited " << rig.out.diagnostics.flags.velocity_limited
@@ -309,9 +310,9 @@ TEST(Hostile, OneHandOutOfReachIsReportedAndTheBaselinesKeepTheOther) {
 TEST(Hostile, LimitMetInALaterSubStepIsFlagged) {
   const auto& robot = eacik_test::PaperRobot::get();
   SolverParams p = SolverParams::paper();  // no posture objective to keep the joints off limits
-  p.integrator = eacik::Integrator::Euler;
-  p.substeps = 10;
-  p.max_substeps = 10;
+  p.integration.scheme = eacik::Integrator::Euler;
+  p.integration.substeps = 10;
+  p.integration.max_substeps = 10;
   const Rig start(p);
   std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
   std::stringstream text;
@@ -376,7 +377,7 @@ TEST(Hostile, ReferenceJumpingByAMetreInOnePeriod) {
 TEST(Hostile, ExtremeGammaStaysFinite) {
   for (const double gamma : {1e-9, 1e6}) {
     SolverParams p = SolverParams::recommended();
-    p.gamma = gamma;
+    p.task.gamma = gamma;
     Rig rig(p);
     for (auto& r : rig.in.reference) r.position += Eigen::Vector3d(0.01, 0.02, -0.01);
     rig.run_checked(500);
@@ -415,7 +416,7 @@ TEST(Hostile, ConfigurationsAtTheLimitsAndAStraightArm) {
 TEST(Hostile, BadPeriodsAreRefusedAtConstruction) {
   const auto& robot = eacik_test::PaperRobot::get();
   for (const double dt : {0.0, -1e-3, 10.0, std::numeric_limits<double>::quiet_NaN()}) {
-    SolverParams p;
+    SolverParams p = SolverParams::paper();
     p.dt = dt;
     EXPECT_THROW(S(robot.model, robot.topo, p), eacik::ParameterError) << dt;
   }

@@ -26,12 +26,12 @@ struct Margins {
 template <typename RefFn>
 Margins measure(RefFn reference, double duration) {
   const auto& robot = eacik_test::PaperRobot::get();
-  eacik::SolverParams p;
-  p.integrator = eacik::Integrator::Euler;
-  p.block_diagonal = true;  // a per-arm tracker: the torso is given
-  p.dls_mode = eacik::DampingMode::Constant;
-  p.dls_damping = 1e-3;
-  p.posture_gain = 2.0;  // x (pi/range)^2: the range-weighted criterion of models/README.md
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.integration.scheme = eacik::Integrator::Euler;
+  p.znn.block_diagonal = p.dls.block_diagonal = true;  // a per-arm tracker: the torso is given
+  p.dls.mode = eacik::DampingMode::Constant;
+  p.dls.damping = 1e-3;
+  p.secondary.posture_gain = 2.0;  // x (pi/range)^2: the range-weighted criterion of models/README.md
   Dls ik(robot.model, robot.topo, p);
   ik.set_posture(eacik::paper::comfort_posture());
   using TV = Dls::TorsoVector;

@@ -103,14 +103,14 @@ void reduced_pair(const S& ik, const typename S::ArmVector& q1, const typename S
     a[k] -= J[k].leftCols<3>() * Eigen::Vector3d(in.torso_velocity);
   }
   const Eigen::Vector3d eps(
-      eacik::weighted_norm<double>(E[0], p.position_weight, p.orientation_weight),
-      eacik::weighted_norm<double>(E[1], p.position_weight, p.orientation_weight),
-      eacik::weighted_norm<double>(Vector6d(E[0] - E[1]), p.position_weight, p.orientation_weight));
-  const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.gamma);
+      eacik::weighted_norm<double>(E[0], p.task.position_weight, p.task.orientation_weight),
+      eacik::weighted_norm<double>(E[1], p.task.position_weight, p.task.orientation_weight),
+      eacik::weighted_norm<double>(Vector6d(E[0] - E[1]), p.task.position_weight, p.task.orientation_weight));
+  const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.task.gamma);
   V = eacik::cost_vector<double>(lambda, eps);
-  const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.gamma);
+  const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.task.gamma);
   const auto n = [&](const Vector6d& e, double ep) {
-    return eacik::normalized_gradient<double>(e, ep, p.position_weight, p.orientation_weight);
+    return eacik::normalized_gradient<double>(e, ep, p.task.position_weight, p.task.orientation_weight);
   };
   eacik::reduced_system<double>(C, n(E[0], eps[0]), n(E[1], eps[1]),
                                 n(Vector6d(E[0] - E[1]), eps[2]), J[0].rightCols<8>(),
@@ -177,8 +177,8 @@ TYPED_TEST(Solver, StepSolvesTheReducedLawAndNullSpaceInputLeavesItUnchanged) {
   using S = TypeParam;
   using O = OrientationOf<S>;
   const PaperRobot& robot = PaperRobot::get();
-  SolverParams p;
-  p.integrator = eacik::Integrator::Euler;
+  SolverParams p = SolverParams::paper();
+  p.integration.scheme = eacik::Integrator::Euler;
   S ik(robot.model, robot.topo, p);
   std::mt19937 rng(41);
   int checked = 0;
@@ -192,22 +192,23 @@ TYPED_TEST(Solver, StepSolvesTheReducedLawAndNullSpaceInputLeavesItUnchanged) {
     const StepStatus st = ik.step(sc.in, out);
     if (st != StepStatus::Ok) continue;  // a limit or damping shaped the rate: not this test
     const Eigen::Matrix<double, 16, 1> rate = out.ik_velocity;
-    EXPECT_MAT_NEAR((N * rate).eval(), (p.gain * V + W).eval(), 1e-8 * (1 + W.norm()));
+    EXPECT_MAT_NEAR((N * rate).eval(), (p.task.gain * V + W).eval(), 1e-8 * (1 + W.norm()));
     // With matched_decay the Euler gain is (1 - e^(-k dt))/dt: one step decays V by e^(-k dt).
     {
       SolverParams pm = p;
-      pm.matched_decay = true;
+      pm.integration.matched_decay = true;
       S ikm(robot.model, robot.topo, pm);
       ikm.reset(sc.q1, sc.q2);
       auto outm = ikm.make_output();
       if (ikm.step(sc.in, outm) == StepStatus::Ok) {
-        const double kd = (1 - std::exp(-p.gain * p.dt)) / p.dt;
+        const double kd = (1 - std::exp(-p.task.gain * p.dt)) / p.dt;
         EXPECT_MAT_NEAR((N * outm.ik_velocity).eval(), (kd * V + W).eval(), 1e-8 * (1 + W.norm()));
       }
     }
     // A caller's secondary input is projected into the arms' task null spaces: N thd unchanged.
     typename S::JointVector z = 0.05 * S::JointVector::Random(16);
-    sc.in.secondary = &z;
+    sc.in.secondary = z;
+    sc.in.use_secondary = true;
     ik.reset(sc.q1, sc.q2);
     if (ik.step(sc.in, out) != StepStatus::Ok) continue;  // a limit would scale N thd too
     EXPECT_MAT_NEAR((N * out.ik_velocity).eval(), (N * rate).eval(), 1e-6);
@@ -355,7 +356,7 @@ TEST(SolverStall, TriggerSubStepsAStalledStaticCase) {
   int stall_substepped[2] = {0, 0};
   for (int with = 0; with < 2; ++with) {
     SolverParams p = SolverParams::recommended();
-    if (!with) p.substep_stall_error = 0;
+    if (!with) p.integration.substep_stall_error = 0;
     S ik(robot.model, robot.topo, p);
     ik.reset(sc.q1, sc.q2);
     auto out = ik.make_output();
@@ -396,7 +397,7 @@ TEST(SolverStall, SteadyTrackingIsNotSubStepped) {
   const S::JointVector posture = eacik::paper::comfort_posture();
   const SolverParams rec = SolverParams::recommended();
   SolverParams fixed = rec;  // every period split as the stall trigger would split it
-  fixed.substeps = fixed.max_substeps;
+  fixed.integration.substeps = fixed.integration.max_substeps;
   const auto adaptive = eacik_test::run_path<S>(rec, circles, 4.0, nullptr, &posture);
   const auto split = eacik_test::run_path<S>(fixed, circles, 4.0, nullptr, &posture);
   std::cout << std::scientific << std::setprecision(3)
@@ -446,7 +447,7 @@ TYPED_TEST(Solver, LimitsHoldUnderHeavyNoise) {
     EXPECT_LE(m.max_speed_ratio, 1.0 + 1e-12);
     EXPECT_LE(m.max_position_violation, 0.0);
     std::cout << std::scientific << std::setprecision(2) << "[ figures  ] SNR 15 dB, "
-              << (p.feedforward ? "recommended" : "paper") << ": mean e1p " << m.e1p << " m, e1a "
+              << (p.secondary.feedforward ? "recommended" : "paper") << ": mean e1p " << m.e1p << " m, e1a "
               << m.e1a << " rad, eps3 " << m.eps3 << ", max |thd|/limit " << m.max_speed_ratio
               << "\n"
               << std::defaultfloat;
@@ -461,9 +462,9 @@ TEST(PaperIntegrator, EulerTracksSection4BetterThanAbm) {
   using S = eacik::PaperEacIk;
   const SolverParams abm = SolverParams::paper();
   SolverParams euler = abm;
-  euler.integrator = eacik::Integrator::Euler;
+  euler.integration.scheme = eacik::Integrator::Euler;
   SolverParams matched = euler;
-  matched.gain = (1.0 - std::exp(-abm.gain * abm.dt)) / abm.dt;
+  matched.task.gain = (1.0 - std::exp(-abm.task.gain * abm.dt)) / abm.dt;
   const S::JointVector posture = eacik::paper::comfort_posture();
   std::vector<eacik_test::RunMetrics> m;
   for (const SolverParams& p : {abm, euler, matched}) {
@@ -697,7 +698,11 @@ TEST(SolverPosture, ContinuousJointGoesToTheNearestTurn) {
   std::cout << "[ figures  ] continuous joint: moved " << final[0][1] - q1[1]
             << " rad toward its posture target, runs four turns apart differ by "
             << (final[1] - final[0]).cwiseAbs().maxCoeff() << " rad\n";
-  EXPECT_MAT_NEAR(final[1], final[0], 1e-9);
+  // Four turns apart, the same rates round differently (ulp 1.8e-15 rad against 1.1e-16); the
+  // limit-aware solve holds joints at their speed bounds in the first periods of this transient,
+  // and which side of a bound a rate rounds to is where the runs part: 2e-9 rad after 1 s. A
+  // joint that unwound would be 4 pi off.
+  EXPECT_MAT_NEAR(final[1], final[0], 1e-8);
 }
 
 // A continuous joint is never wrapped, so after many turns ulp(theta) is no longer small against
@@ -731,7 +736,9 @@ TEST(SolverLimits, FarTurnedContinuousJointKeepsTheSpeedLimit) {
             << ", max command speed / v_max = " << max_command << ", moved " << moved << " rad\n";
   EXPECT_LE(max_ik, 1 + 2e-8);  // 1.017 before
   EXPECT_LE(max_command, 1 + 2e-8);
-  EXPECT_GT(max_ik, 0.99);  // it did run at the limit
+  // It did run at the limit: at 1e11 rad a sub-step of v_max h is 19.7 ulps of theta, and only
+  // 19 of them stay within the limit (19 / 19.7 = 0.966), unless a period takes one full step.
+  EXPECT_GT(max_ik, 0.95);
   EXPECT_GT(moved, 0.5);
 }
 

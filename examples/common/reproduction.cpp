@@ -84,15 +84,15 @@ bool parse_options(int argc, char** argv, const std::set<std::string>& allowed,
 eacik::SolverParams params_for(MethodId m, const Options& o) {
   eacik::SolverParams p = m == MethodId::EacRecommended ? eacik::SolverParams::recommended()
                                                         : eacik::SolverParams::paper();
-  p.gamma = o.gamma;
-  p.gain = o.gain;
-  if (o.integrator == "euler") p.integrator = eacik::Integrator::Euler;
+  p.task.gamma = o.gamma;
+  p.task.gain = o.gain;
+  if (o.integrator == "euler") p.integration.scheme = eacik::Integrator::Euler;
   if (o.integrator == "abm") {
-    p.integrator = eacik::Integrator::AdamsBashforthMoulton;
-    p.max_substeps = p.substeps;  // a multistep method needs a fixed step
+    p.integration.scheme = eacik::Integrator::AdamsBashforthMoulton;
+    p.integration.max_substeps = p.integration.substeps;  // a multistep method needs a fixed step
   }
-  if (o.eac_inverse == "task_weighted") p.reduced_inverse = eacik::ReducedInverse::TaskWeighted;
-  if (o.eac_inverse == "min_norm") p.reduced_inverse = eacik::ReducedInverse::MinimumNorm;
+  if (o.eac_inverse == "task_weighted") p.eac.inverse = eacik::ReducedInverse::TaskWeighted;
+  if (o.eac_inverse == "min_norm") p.eac.inverse = eacik::ReducedInverse::MinimumNorm;
   return p;
 }
 
@@ -178,7 +178,7 @@ RunResult run_once(const RunSpec& spec, bool record) {
   auto out = ik.make_output();
   const auto& kin = ik.kinematics();
   auto tl = kin.make_tip(0), tr = kin.make_tip(1);
-  const double mp = params.position_weight, ma = params.orientation_weight;
+  const double mp = params.task.position_weight, ma = params.task.orientation_weight;
   RunResult r;
   r.method = name(spec.method);
   const long n = static_cast<long>(std::llround(spec.options.duration / dt));

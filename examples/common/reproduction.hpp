@@ -1,5 +1,5 @@
 // Shared machinery of the reproduction programs (docs/results.md): the paper's robot, the four
-// methods, one run along a reference path with the errors measured as method.md §6 says, option
+// methods, one run along a reference path with the errors measured as docs/method.md §10 says, option
 // parsing, parallel cases and CSV output (reproduction.cpp). For the example programs only.
 #pragma once
 

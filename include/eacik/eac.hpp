@@ -1,5 +1,5 @@
 // The pieces of EAC-IK (Liu et al., Biomimetics 2026), each a small free function with the
-// paper's equation number. See docs/solver.md and method.md §1-3 for the restored equations.
+// paper's equation number. See docs/method.md §1-3 for the restored equations.
 #pragma once
 
 #include <Eigen/Cholesky>

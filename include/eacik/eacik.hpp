@@ -9,5 +9,7 @@
 #include "eacik/params.hpp"
 #include "eacik/shaper.hpp"
 #include "eacik/solver.hpp"
+#include "eacik/static_solve.hpp"
 #include "eacik/topology.hpp"
+#include "eacik/types.hpp"
 #include "eacik/urdf.hpp"

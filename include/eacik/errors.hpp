@@ -69,5 +69,56 @@ std::string round_trip(T v) {
   return os.str();
 }
 
+/// Throws ParameterError "SolverParams::<name> = <value>: <why>".
+[[noreturn]] inline void fail_parameter(const std::string& name, double value,
+                                        const std::string& why) {
+  throw ParameterError("SolverParams::" + name + " = " + round_trip(value) + ": " + why);
+}
+
+/// A parameter's value must be finite (and non-zero when it is) in the solver's Scalar.
+template <typename Scalar>
+void require_representable(const char* name, double v) {
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    if (!std::isfinite(double(Scalar(v))) || (v != 0.0 && Scalar(v) == Scalar(0))) {
+      fail_parameter(name, v, "is out of the range of the solver's scalar type");
+    }
+  }
+}
+
+/// v > 0 and finite, representable in Scalar.
+template <typename Scalar>
+void require_positive(const char* name, double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) fail_parameter(name, v, "must be positive and finite");
+  require_representable<Scalar>(name, v);
+}
+
+/// v >= 0 and finite, representable in Scalar.
+template <typename Scalar>
+void require_non_negative(const char* name, double v) {
+  if (!(v >= 0.0) || !std::isfinite(v)) fail_parameter(name, v, "must be non-negative and finite");
+  require_representable<Scalar>(name, v);
+}
+
+/// A threshold that may be +inf, for "never": v >= 0.
+template <typename Scalar>
+void require_threshold(const char* name, double v) {
+  if (!(v >= 0.0)) fail_parameter(name, v, "must be non-negative (inf: never)");
+  if (std::isfinite(v)) require_representable<Scalar>(name, v);
+}
+
+/// A positive limit that may be +inf, for "none".
+template <typename Scalar>
+void require_limit(const char* name, double v) {
+  if (!(v > 0.0)) fail_parameter(name, v, "must be positive");
+  if (std::isfinite(v)) require_representable<Scalar>(name, v);
+}
+
+/// An enum field holds one of its `count` enumerators (0 ... count - 1).
+template <typename Enum>
+void require_enum(const char* name, Enum e, int count, const char* type) {
+  const int v = static_cast<int>(e);
+  if (v < 0 || v >= count) fail_parameter(name, double(v), std::string("is not a ") + type);
+}
+
 }  // namespace detail
 }  // namespace eacik

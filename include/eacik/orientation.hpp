@@ -1,4 +1,4 @@
-// Orientation conventions for pose errors and task Jacobians (method.md §1).
+// Orientation conventions for pose errors and task Jacobians (docs/method.md §1).
 #pragma once
 
 #include <Eigen/Core>

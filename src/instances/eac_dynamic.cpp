@@ -1,6 +1,7 @@
-// Precompiled solver instantiation for the project's own tests, examples and benchmarks.
+// A precompiled solver instantiation of the eacik library (eacik/instances.hpp).
 #include "eacik/solver.hpp"
 
 namespace eacik {
-template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::EacIk, RotationVector, double>;
+template class DualArmSolver<Eigen::Dynamic, Eigen::Dynamic, double>;
+template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, RotationVector, double>;
 }  // namespace eacik

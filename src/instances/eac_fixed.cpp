@@ -1,6 +1,7 @@
-// Precompiled solver instantiation for the project's own tests, examples and benchmarks.
+// A precompiled solver instantiation of the eacik library (eacik/instances.hpp).
 #include "eacik/solver.hpp"
 
 namespace eacik {
-template class DualArmIk<3, 8, Method::EacIk, RotationVector, double>;
+template class DualArmSolver<3, 8, double>;
+template class DualArmIk<3, 8, EacLaw, RotationVector, double>;
 }  // namespace eacik

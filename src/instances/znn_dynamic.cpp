@@ -1,6 +1,6 @@
-// Precompiled solver instantiation for the project's own tests, examples and benchmarks.
+// A precompiled solver instantiation of the eacik library (eacik/instances.hpp).
 #include "eacik/solver.hpp"
 
 namespace eacik {
-template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, Method::Znn, RotationVector, double>;
+template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ZnnLaw, RotationVector, double>;
 }  // namespace eacik

@@ -1,0 +1,19 @@
+// The solver instantiations precompiled in the eacik library (src/instances/): a file that uses
+// one of them compiles in seconds instead of instantiating the whole pipeline itself. Other
+// sizes, laws, conventions and scalars are instantiated from the headers as usual.
+#pragma once
+
+#include "eacik/solver.hpp"
+
+namespace eacik {
+extern template class DualArmSolver<3, 8, double>;
+extern template class DualArmSolver<Eigen::Dynamic, Eigen::Dynamic, double>;
+extern template class DualArmIk<3, 8, EacLaw, RotationVector, double>;
+extern template class DualArmIk<3, 8, EacLaw, EulerZYX, double>;
+extern template class DualArmIk<3, 8, ZnnLaw, RotationVector, double>;
+extern template class DualArmIk<3, 8, DlsLaw, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, EulerZYX, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ZnnLaw, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, DlsLaw, RotationVector, double>;
+}  // namespace eacik

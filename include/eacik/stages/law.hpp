@@ -1,0 +1,55 @@
+// Stage 3, the law that turns the tasks' errors into joint rates: what every law sees at one
+// evaluation, and what it reports. The laws are policies (law_eac.hpp, law_znn.hpp,
+// law_dls.hpp); a new one is a new header with a class of the same shape (docs/solver.md).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+
+#include "eacik/stages/secondary.hpp"
+#include "eacik/stages/task.hpp"
+
+namespace eacik {
+
+/// The terms of one evaluation, for arms of NA joints each (Dynamic allowed).
+template <int NA, typename Scalar>
+struct LawTerms {
+  static constexpr int kJoints = (NA == Eigen::Dynamic) ? Eigen::Dynamic : 2 * NA;
+  using ArmJacobian = Eigen::Matrix<Scalar, 6, NA>;
+  using JointVector = Eigen::Matrix<Scalar, kJoints, 1>;
+  using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+
+  const TaskState<Scalar>* task = nullptr;  ///< errors, norms and competition
+  /// J1k, the arms' task Jacobians (task rows per unit joint rate; base frame).
+  std::array<const ArmJacobian*, 2> jacobian{{nullptr, nullptr}};
+  /// J1k with the columns of the joints held by the limit-aware solve zeroed (== jacobian when
+  /// none is held): what the law inverts.
+  std::array<const ArmJacobian*, 2> free_jacobian{{nullptr, nullptr}};
+  const std::array<Vector6, 2>* motion = nullptr;  ///< a_k = Ykr' - J2k thb' ([m/s], [rad/s])
+  const ArmInverses<Scalar>* inverses = nullptr;   ///< (Jw Jw^T + l^2 I)^-1, if the law asked
+  const JointVector* free = nullptr;  ///< 1 for joints in the solve, 0 held; null: all in it
+  Scalar gain = 0;                    ///< k of the step [1/s]
+  bool diagnose = false;              ///< exact smallest eigenvalue wanted
+  std::array<int, 2> na{{0, 0}};      ///< joints per arm
+
+  /// Arm k's part of a joint vector (compile-time sized when NA is).
+  template <typename Vec>
+  auto arm(Vec& v, int k) const {
+    if constexpr (NA == Eigen::Dynamic) {
+      return v.segment(k == 0 ? 0 : na[0], na[k]);
+    } else {
+      return v.template segment<NA>(k == 0 ? 0 : NA);
+    }
+  }
+};
+
+/// What a law reports of its solve.
+template <typename Scalar>
+struct LawReport {
+  Scalar min_eigenvalue = 0;  ///< smallest eigenvalue of the matrix inverted [-] (0: not computed)
+  Scalar damping = 0;         ///< mu^2 added in the solve [-]
+  bool damped = false;        ///< damped near rank loss (not a constant damping of the law)
+};
+
+}  // namespace eacik

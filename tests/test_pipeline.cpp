@@ -1,0 +1,260 @@
+// The solver as a pipeline of stages: a new law and a new integrator plug in without touching
+// step(), methods switch at run time behind one interface, and the limit-aware solve keeps the
+// law inside the joints' bounds.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "solver_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+using eacik_test::PaperRobot;
+using Dyn = Eigen::Matrix<double, Eigen::Dynamic, 1>;
+
+// A law written outside the library: per-arm resolved rates with a plain damped pseudo-inverse,
+// thd_k = u_k + J1k^T (J1k J1k^T + 1e-4 I)^-1 (a_k + k E_k - J1k u_k).
+struct ResolvedRateLaw {
+  static constexpr const char* kName = "resolved_rate";
+  static constexpr int kGroups = 2;
+  static constexpr int kTaskRows = 6;
+  static constexpr bool kRankSignals = false;
+
+  template <int NA, typename Scalar>
+  class Impl {
+   public:
+    using Terms = eacik::LawTerms<NA, Scalar>;
+    using JointVector = typename Terms::JointVector;
+    template <typename Params>
+    Impl(const Params& /*params*/, int na1, int na2) : ls_(na1 + na2, true) {}
+    bool needs_inverses() const { return false; }
+    void solve(const Terms& t, const JointVector& u, JointVector& rate,
+               eacik::LawReport<Scalar>& r) {
+      Eigen::Matrix<Scalar, 12, 1> rhs;
+      rhs.template head<6>() = (*t.motion)[0] + t.gain * t.task->e1;
+      rhs.template tail<6>() = (*t.motion)[1] + t.gain * t.task->e2;
+      r.damping = ls_.solve(t, rhs, u, [](const auto&, int) { return Scalar(1e-4); }, rate);
+    }
+    void task_part(const Terms& t, JointVector& task) const { ls_.task_part(t, task); }
+
+   private:
+    eacik::ArmLeastSquares<NA, Scalar> ls_;
+  };
+};
+
+// An integrator written outside the library: Heun's method (explicit trapezoid), two evaluations
+// per step, with the limits stage for the step.
+template <int NJ, typename Scalar>
+class HeunStep {
+ public:
+  using JointVector = Eigen::Matrix<Scalar, NJ, 1>;
+  static inline int evaluations = 0;  // second evaluations made, over the process
+  HeunStep(const eacik::IntegrationParams& /*p*/, int n) {
+    for (JointVector* v : {&end_, &slope_, &start_}) v->setZero(n);
+  }
+  void restart() {}
+  template <typename Evaluate>
+  void advance(JointVector& theta, Scalar tau, Scalar h, const JointVector& rate,
+               Evaluate& evaluate, const eacik::JointLimits<NJ, Scalar>& limits,
+               eacik::StepFlags& f) {
+    end_ = theta + h * rate;
+    limits.clamp_position(end_);
+    evaluate(end_, tau + h, slope_);
+    ++evaluations;
+    slope_ = Scalar(0.5) * (rate + slope_);
+    limits.clamp_rate(theta, h, slope_, f);
+    limits.step(theta, h, slope_, start_);
+  }
+
+ private:
+  JointVector end_, slope_, start_;
+};
+
+template <typename Solver>
+double hold_start_and_converge(Solver& ik, double seconds) {
+  const PaperRobot& robot = PaperRobot::get();
+  (void)robot;
+  auto in = ik.make_input();
+  auto out = ik.make_output();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  in.torso_position = qb;
+  for (int k = 0; k < 2; ++k) {
+    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
+    in.reference[k].linear_velocity.setZero();
+    in.reference[k].angular_velocity.setZero();
+  }
+  typename Solver::ArmVector q1 = ik.position().head(ik.kinematics().na(0));
+  typename Solver::ArmVector q2 = ik.position().tail(ik.kinematics().na(1));
+  // Start 0.1 rad off the static solution on every joint (inside the limits).
+  const auto res = ik.solve_static(in.torso_position, in.reference[0], in.reference[1], q1, q2);
+  EXPECT_TRUE(res.converged) << res.message;
+  for (int i = 0; i < q1.size(); ++i) {
+    q1[i] = std::clamp(q1[i] + 0.1, ik.lower_limit()[i], ik.upper_limit()[i]);
+    q2[i] = std::clamp(q2[i] - 0.1, ik.lower_limit()[q1.size() + i], ik.upper_limit()[q1.size() + i]);
+  }
+  ik.reset(q1, q2);
+  const int n = int(seconds / ik.params().dt);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NE(ik.step(in, out), eacik::StepStatus::RejectedInput);
+  }
+  return out.diagnostics.eps.template head<2>().maxCoeff();
+}
+
+// A new law is a new class and one line where the pipeline is put together (the template
+// argument): step() is not touched.
+TEST(Pipeline, ALawWrittenOutsideTheLibraryDrivesTheSolver) {
+  const PaperRobot& robot = PaperRobot::get();
+  eacik::DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ResolvedRateLaw> ik(robot.model, robot.topo);
+  EXPECT_STREQ(ik.method(), "resolved_rate");
+  EXPECT_LT(hold_start_and_converge(ik, 1.0), 1e-6);
+}
+
+TEST(Pipeline, AnIntegratorWrittenOutsideTheLibraryDrivesTheSolver) {
+  const PaperRobot& robot = PaperRobot::get();
+  eacik::SolverParams p;
+  p.integration.max_substeps = 1;  // one Heun step per period
+  eacik::DualArmIk<Eigen::Dynamic, Eigen::Dynamic, eacik::ZnnLaw, eacik::RotationVector, double,
+                   HeunStep>
+      ik(robot.model, robot.topo, p);
+  using Heun = HeunStep<Eigen::Dynamic, double>;
+  const int before = Heun::evaluations;
+  EXPECT_LT(hold_start_and_converge(ik, 1.0), 1e-6);
+  EXPECT_EQ(Heun::evaluations - before, 1000);
+}
+
+// One Input and Output type for every method of the same sizes: a controller switches methods
+// at run time through the common interface, and each behaves as its own type does.
+TEST(Pipeline, MethodsSwitchAtRunTimeBehindOneInterface) {
+  const PaperRobot& robot = PaperRobot::get();
+  using Solver = eacik::DualArmSolver<Eigen::Dynamic, Eigen::Dynamic>;
+  static_assert(std::is_same_v<eacik::DynamicEacIk::Input,
+                               eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>::Input>);
+  static_assert(std::is_same_v<eacik::EacIk<3, 8>::Output, eacik::DlsIk<3, 8>::Output>);
+  std::vector<std::unique_ptr<Solver>> solvers;
+  for (eacik::Method m : {eacik::Method::EacIk, eacik::Method::Znn, eacik::Method::Dls}) {
+    solvers.push_back(eacik::make_solver<Eigen::Dynamic, Eigen::Dynamic>(m, robot.model, robot.topo));
+  }
+  EXPECT_STREQ(solvers[0]->method(), "eac");
+  EXPECT_STREQ(solvers[1]->method(), "znn");
+  EXPECT_STREQ(solvers[2]->method(), "dls");
+  // The same periods through the interface and through the concrete type agree to the bit.
+  eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic> direct(robot.model, robot.topo);
+  for (Solver* s : {solvers[1].get(), static_cast<Solver*>(&direct)}) {
+    (void)hold_start_and_converge(*s, 0.2);
+  }
+  EXPECT_EQ(solvers[1]->position(), direct.position());
+  for (auto& s : solvers) EXPECT_LT(hold_start_and_converge(*s, 1.0), 1e-5) << s->method();
+}
+
+// The limit-aware solve on a linear task of 2 rows over 4 joints: the result stays in the box;
+// where the free joints can reach the task rate they do exactly; where none can, the task is
+// scaled with its direction kept.
+struct LinearTask {
+  Eigen::Matrix<double, 2, 4> A;
+  Eigen::Vector2d x;
+  Eigen::Vector4d last_task = Eigen::Vector4d::Zero();
+  int solves = 0;
+  void solve(const Eigen::Vector4d* free, const Eigen::Vector4d* fixed, Eigen::Vector4d& rate) {
+    ++solves;
+    Eigen::Matrix<double, 2, 4> Aw = A;
+    Eigen::Vector4d held = Eigen::Vector4d::Zero();
+    if (free) {
+      Aw = A * free->asDiagonal();
+      held = *fixed;
+    }
+    const Eigen::Matrix2d G = Aw * Aw.transpose();
+    last_task = Aw.transpose() * G.ldlt().solve(x);
+    rate = held + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * held));
+  }
+  void task_part(Eigen::Vector4d& task) const { task = last_task; }
+};
+
+TEST(LimitAwareSolve, HeldJointsLeaveTheSolveAndTheRestReachTheTask) {
+  LinearTask t;
+  t.A << 1, 1, 0.5, 0, 0, 1, 1, 1;
+  t.x << 1.5, 1;  // the minimum-norm rate (0.67, 0.67, 0.33, 0) has joint 0 beyond 0.2
+  const Eigen::Vector4d vmax(1, 1, 1, 1);
+  eacik::SaturatedSolve<4, double> sns(vmax, 1, 4, 2);
+  Eigen::Vector4d lo = -vmax, hi = vmax, rate;
+  hi[0] = 0.2;  // a joint near its position limit
+  const auto rep = sns.solve(lo, hi, t, rate);
+  EXPECT_TRUE((rate.array() <= hi.array() + 1e-15).all() && (rate.array() >= lo.array() - 1e-15).all())
+      << rate.transpose();
+  EXPECT_GE(rep.saturated, 1);
+  EXPECT_EQ(rate[0], 0.2);  // held at the bound it crossed
+  EXPECT_EQ(rep.scale, 1.0);
+  EXPECT_MAT_NEAR(Eigen::Vector2d(t.A * rate), t.x, 1e-12);  // the task is kept exactly
+  EXPECT_LE(t.solves, 5);
+}
+
+TEST(LimitAwareSolve, AnUnreachableTaskIsScaledWithItsDirectionKept) {
+  LinearTask t;
+  t.A << 1, 1, 0.5, 0, 0, 1, 1, 1;
+  t.x << 20, 10;  // ten times what the box allows
+  const Eigen::Vector4d vmax(1, 1, 1, 1);
+  eacik::SaturatedSolve<4, double> sns(vmax, 1, 4, 2);
+  Eigen::Vector4d lo = -vmax, hi = vmax, rate;
+  const auto rep = sns.solve(lo, hi, t, rate);
+  EXPECT_TRUE((rate.array().abs() <= 1 + 1e-12).all()) << rate.transpose();
+  EXPECT_LT(rep.scale, 1.0);
+  EXPECT_GT(rep.scale, 0.0);
+  const Eigen::Vector2d achieved = t.A * rate;
+  // Same direction as the task rate, scaled down.
+  EXPECT_NEAR(achieved[0] * t.x[1] - achieved[1] * t.x[0], 0.0, 1e-9);
+  EXPECT_GT(achieved.dot(t.x), 0.0);
+}
+
+// On the robot: with one arm joint at its upper limit and the target beyond it, the solve holds
+// that joint (no rate outward) and the law's task is still met by the others: EAC-IK's reduced
+// system N thd = k V + W holds, which clamping afterwards does not give.
+TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndTheReducedLawStillHolds) {
+  const PaperRobot& robot = PaperRobot::get();
+  eacik::SolverParams p = eacik::SolverParams::paper();
+  p.integration.scheme = eacik::Integrator::Euler;
+  eacik::PaperEacIk ik(robot.model, robot.topo, p);
+  auto in = ik.make_input();
+  auto out = ik.make_output();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  in.torso_position = qb;
+  for (int k = 0; k < 2; ++k) {
+    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
+  }
+  eacik::PaperEacIk::ArmVector q1 = ik.position().head<8>(), q2 = ik.position().tail<8>();
+  ASSERT_TRUE(ik.solve_static(in.torso_position, in.reference[0], in.reference[1], q1, q2).converged);
+  // Put the left elbow-like joint with the largest effect at its upper limit, the target where
+  // the solution would need it further.
+  int j = -1;
+  for (int i = 0; i < 8; ++i) {
+    if (std::isfinite(ik.upper_limit()[i]) && ik.upper_limit()[i] - q1[i] > 0.05) {
+      j = i;
+      break;
+    }
+  }
+  ASSERT_GE(j, 0);
+  eacik::PaperEacIk::ArmVector q_target = q1;
+  q_target[j] = ik.upper_limit()[j] + 0.2;  // beyond the limit: FK of it is the target
+  eacik::PaperKinematics kin(robot.model, robot.topo);
+  auto tl = kin.make_tip(0), tr = kin.make_tip(1);
+  kin.forward(in.torso_position, q_target, q2, tl, tr);
+  in.reference[0].position = tl.position;
+  in.reference[0].rotation = tl.rotation;
+  in.reference[0].linear_velocity.setZero();
+  in.reference[0].angular_velocity.setZero();
+  q1[j] = ik.upper_limit()[j];
+  ik.reset(q1, q2);
+  ik.step(in, out);
+  EXPECT_EQ(out.ik_position[j], ik.upper_limit()[j]);  // held, not pushed out
+  EXPECT_GE(out.diagnostics.saturated, 1);
+  EXPECT_TRUE(out.diagnostics.flags.position_limited);
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_LE(out.ik_position[i], ik.upper_limit()[i]);
+    EXPECT_GE(out.ik_position[i], ik.lower_limit()[i]);
+  }
+}
+
+}  // namespace
