@@ -18,6 +18,10 @@ function(eacik_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Robot-like generated models (robot_generator.hpp) for the tests that use them.
+add_library(eacik_test_robots STATIC robot_generator.cpp)
+target_link_libraries(eacik_test_robots PRIVATE eacik_warnings)
+
 eacik_add_test(test_urdf SOURCES test_urdf.cpp)
 eacik_add_test(test_topology SOURCES test_topology.cpp)
 eacik_add_test(test_kinematics SOURCES test_kinematics.cpp)
@@ -27,6 +31,11 @@ eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
+eacik_add_test(test_generated_robots SOURCES test_generated_robots.cpp LIBS eacik_test_robots)
+# The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
+# instantiated here (in files of their own, which compile in parallel).
+eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
+               test_episodes_float.cpp LIBS eacik_test_robots)
 # The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
 # eacik_instances carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where the
 # build defines NDEBUG (Release; any configuration of a multi-configuration generator) they link

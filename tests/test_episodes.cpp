@@ -1,0 +1,126 @@
+// Limit episodes on generated robots (episodes.hpp) with the run-time-size solvers: a reachable
+// pose held, a target out of reach for 2 s, the reachable pose again. Every method with the
+// project's recommended parameters must be back within 1e-4 m and 1e-3 rad within the bound
+// run_episode() derives from the robot's speed limits, and end neither Degraded nor pinned.
+#include <gtest/gtest.h>
+
+#include "episodes.hpp"
+
+namespace {
+
+using eacik_test::SeedRange;
+using eacik_test::SweepReport;
+
+using Eac = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic>;
+using EacEuler = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
+using Znn = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>;
+using Dls = eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>;
+
+// Episodes per method in a ctest run (EACIK_EPISODES overrides).
+constexpr long kEpisodes = 100;
+
+eacik::SolverParams params() {
+  return eacik::SolverParams::recommended();
+}
+
+template <typename Solver>
+void expect_recovery(const char* method, long count) {
+  const SeedRange seeds = eacik_test::seed_range(1, count);
+  const SweepReport rep = eacik_test::sweep<Solver>(seeds, params());
+  std::cout << rep.table(method);
+  EXPECT_EQ(rep.failures, 0) << rep.failures << " of " << seeds.count << " episodes failed:\n"
+                             << rep.first_failures;
+}
+
+// Safety through the episodes, whatever the recovery: no NaN, speeds and positions within the
+// limits, up to 1 s after the return.
+template <typename Solver>
+void expect_safety(const char* method, long count) {
+  const SeedRange seeds = eacik_test::seed_range(1, count);
+  const SweepReport rep = eacik_test::sweep<Solver>(seeds, params(), {}, {}, 1.0);
+  EXPECT_EQ(rep.unsafe, 0) << method << ":\n" << rep.first_failures;
+}
+
+// The harness itself: with the "out of reach" targets equal to the start, every method holds the
+// start pose within the tolerance from the first period on, so the criterion can be met.
+template <typename Solver>
+void expect_held(const char* method) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(seed));
+    eacik_test::Episode e = eacik_test::make_episode(robot, seed);
+    e.variant = eacik_test::Variant::PastWorkspace;
+    e.away = e.start.poses;
+    const auto res = eacik_test::run_episode<Solver>(robot, e, params());
+    EXPECT_TRUE(res.passed()) << method << " episode " << seed << "\n"
+                              << eacik_test::describe(robot.spec);
+    EXPECT_EQ(res.recover_time, 0.0) << method << " episode " << seed;
+    EXPECT_LT(res.final_error(), 1e-6) << method << " episode " << seed;
+  }
+}
+
+TEST(EpisodeHarness, IsDeterministic) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(seed));
+    const auto a = eacik_test::make_episode(robot, seed), b = eacik_test::make_episode(robot, seed);
+    EXPECT_EQ(a.variant, b.variant);
+    EXPECT_EQ(a.start.q[0], b.start.q[0]);
+    EXPECT_EQ(a.start.q[1], b.start.q[1]);
+    EXPECT_EQ(a.away[0].position, b.away[0].position);
+    EXPECT_EQ(a.qb_away, b.qb_away);
+  }
+}
+
+// Every variant drawn; (b) and (c) out of reach by construction; the start inside the limits.
+TEST(EpisodeHarness, DrawsEveryVariant) {
+  std::array<int, eacik_test::kVariants> seen{};
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(seed));
+    const auto e = eacik_test::make_episode(robot, seed);
+    ++seen[static_cast<int>(e.variant)];
+    if (e.variant == eacik_test::Variant::TorsoMotion) EXPECT_GT(robot.kin.nb(), 0);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_TRUE(((e.start.q[k].array() > robot.kin.arm_lower(k).array()) &&
+                   (e.start.q[k].array() < robot.kin.arm_upper(k).array()))
+                      .all());
+    }
+  }
+  for (int count : seen) EXPECT_GT(count, 10);
+}
+
+TEST(EpisodeHarness, HoldsTheStartEac) {
+  expect_held<Eac>("eac");
+}
+TEST(EpisodeHarness, HoldsTheStartZnn) {
+  expect_held<Znn>("znn");
+}
+TEST(EpisodeHarness, HoldsTheStartDls) {
+  expect_held<Dls>("dls");
+}
+
+TEST(EpisodeSafety, Eac) {
+  expect_safety<Eac>("eac", 30);
+}
+TEST(EpisodeSafety, EacEulerZyx) {
+  expect_safety<EacEuler>("eac_euler", 30);
+}
+TEST(EpisodeSafety, Znn) {
+  expect_safety<Znn>("znn", 30);
+}
+TEST(EpisodeSafety, Dls) {
+  expect_safety<Dls>("dls", 30);
+}
+
+TEST(Episodes, EacRecovers) {
+  expect_recovery<Eac>("eac", kEpisodes);
+}
+TEST(Episodes, EacEulerZyxRecovers) {
+  expect_recovery<EacEuler>("eac_euler", kEpisodes);
+}
+TEST(Episodes, ZnnRecovers) {
+  expect_recovery<Znn>("znn", kEpisodes);
+}
+TEST(Episodes, DlsRecovers) {
+  expect_recovery<Dls>("dls", kEpisodes);
+}
+
+}  // namespace
