@@ -35,7 +35,7 @@ if(EACIK_SANITIZE)
 endif()
 target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 
-add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp)
+add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp src/xml_check.cpp)
 add_library(eacik::eacik ALIAS eacik)
 target_compile_features(eacik PUBLIC cxx_std_17)
 set_target_properties(eacik PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON

@@ -9,6 +9,15 @@
 
 namespace eacik {
 
+namespace {
+
+std::string xyz(const Eigen::Vector3d& v) {
+  return detail::round_trip(v.x()) + " " + detail::round_trip(v.y()) + " " +
+         detail::round_trip(v.z());
+}
+
+}  // namespace
+
 const char* to_string(JointType type) {
   switch (type) {
     case JointType::Revolute:
@@ -55,6 +64,43 @@ Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
                        detail::round_trip(j.velocity_limit));
     }
   }
+  // Reach of each joint frame from the root, after its motion: the sum of |translations| and
+  // prismatic travel on the way, which bounds every position the kinematics can compute.
+  std::vector<double> reach(joints_.size(), 0.0);
+  const auto beyond = [](double r) { return !(r <= kMaxPlacement); };
+  static_assert(kMaxPlacement == 1e4, "the messages name the bound");
+  const std::string bound = " beyond the 1e4 m bound on placements; check units (mm instead of m?)";
+  for (int i = 0; i < num_joints(); ++i) {
+    const Joint& j = joints_[i];
+    const std::string who = "model: joint '" + j.name + "'";
+    const double step = j.placement.translation.stableNorm();
+    if (beyond(step)) {
+      throw ModelError(who + " placement translation (" + xyz(j.placement.translation) + ") is" +
+                       bound);
+    }
+    const double travel =
+        j.type == JointType::Prismatic ? std::max(std::abs(j.lower), std::abs(j.upper)) : 0.0;
+    reach[i] = (j.parent < 0 ? 0.0 : reach[j.parent]) + step + travel;
+    if (beyond(reach[i])) {
+      throw ModelError(who + " can be " + detail::round_trip(reach[i]) +
+                       " m from the root link along its placements" +
+                       (travel > 0.0 ? " and prismatic travel" : "") + "," + bound);
+    }
+    if (j.mimic) {
+      if (find_joint(j.mimic->joint) < 0 || j.mimic->joint == j.name) {
+        throw ModelError(
+            who + " mimics " +
+            (j.mimic->joint == j.name
+                 ? "itself"
+                 : "'" + j.mimic->joint + "', which is not a movable joint of the model"));
+      }
+      if (!std::isfinite(j.mimic->multiplier) || !std::isfinite(j.mimic->offset)) {
+        throw ModelError(who + " has a non-finite mimic multiplier " +
+                         detail::round_trip(j.mimic->multiplier) + " or offset " +
+                         detail::round_trip(j.mimic->offset));
+      }
+    }
+  }
   if (find_link(root_link_) < 0) {
     throw ModelError("model: the root link '" + root_link_ + "' is not among its links");
   }
@@ -66,6 +112,19 @@ Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
     if (l.name == root_link_ ? !l.parent_link.empty() : find_link(l.parent_link) < 0) {
       throw ModelError(who + " has the parent link '" + l.parent_link +
                        "', which is not among the links (only the root link has none)");
+    }
+    if (!l.placement.rotation.allFinite() || !l.placement.translation.allFinite()) {
+      throw ModelError(who + " has a non-finite placement");
+    }
+    const double step = l.placement.translation.stableNorm();
+    const double r = (l.joint < 0 ? 0.0 : reach[l.joint]) + step;
+    if (beyond(step) || beyond(r)) {
+      throw ModelError(who +
+                       (beyond(step)
+                            ? " placement translation (" + xyz(l.placement.translation) + ") is"
+                            : " can be " + detail::round_trip(r) +
+                                  " m from the root link along its placements,") +
+                       bound);
     }
   }
 }

@@ -14,6 +14,7 @@
 
 #include "eacik/urdf_interface.hpp"
 #include "text.hpp"
+#include "xml_check.hpp"
 
 namespace eacik {
 namespace {
@@ -62,6 +63,10 @@ FrameTransform<double> to_transform(const urdf::Pose& pose) {
 
 using detail::quoted;
 using detail::round_trip;
+
+std::string xyz(const Eigen::Vector3d& v) {
+  return round_trip(v.x()) + " " + round_trip(v.y()) + " " + round_trip(v.z());
+}
 
 // Per-joint checks that urdfdom does not make; they apply to every joint of the tree.
 void check_joint(const urdf::Joint& j) {
@@ -200,6 +205,7 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
   std::vector<Link> links;
   std::vector<std::string> fixed;
   std::map<std::string, int> link_index;
+  std::map<std::string, double> reach_of{{roots.front(), 0.0}};  // link -> bound on |position|
 
   // Depth-first pre-order, children in joint-name order (urdfdom keeps joints in a sorted map).
   links.push_back(Link{roots.front(), -1, FrameTransform<double>{}, ""});
@@ -223,10 +229,32 @@ Model model_from_urdf(const urdf::ModelInterface& urdf_model) {
     }
     const Link parent = links[link_index.at(uj.parent_link_name)];
     const FrameTransform<double> origin = to_transform(uj.parent_to_joint_origin_transform);
-    const FrameTransform<double> placement = parent.placement * origin;
-    if (!placement.rotation.allFinite() || !placement.translation.allFinite()) {
-      throw ModelError("joint " + quoted(uj.name) + " has a non-finite or overflowing origin");
+    if (!origin.rotation.allFinite() || !origin.translation.allFinite()) {
+      throw ModelError("joint " + quoted(uj.name) + " has a non-finite origin (xyz " +
+                       xyz(origin.translation) + ")");
     }
+    // The bound on placements (kMaxPlacement): a robot is metres across; a far larger origin is
+    // a unit mistake, and would overflow the positions and pose errors the solver computes.
+    static_assert(kMaxPlacement == 1e4, "the messages name the bound");
+    const char* const bound =
+        " beyond the 1e4 m bound on placements; check units (mm instead of m?)";
+    const double step = origin.translation.stableNorm();
+    if (!(step <= kMaxPlacement)) {
+      throw ModelError("joint " + quoted(uj.name) + " origin xyz=\"" + xyz(origin.translation) +
+                       "\" is" + bound);
+    }
+    const double travel = uj.type == urdf::Joint::PRISMATIC && uj.limits
+                              ? std::max(std::abs(uj.limits->lower), std::abs(uj.limits->upper))
+                              : 0.0;
+    const double reach = reach_of.at(uj.parent_link_name) + step + travel;
+    if (!(reach <= kMaxPlacement)) {
+      throw ModelError("link " + quoted(uj.child_link_name) + " can be " + round_trip(reach) +
+                       " m from the root link " + quoted(roots.front()) + ": the joint origins" +
+                       (travel > 0.0 ? " and prismatic travel" : "") + " on its path (last joint " +
+                       quoted(uj.name) + ") add up to" + bound);
+    }
+    reach_of[uj.child_link_name] = reach;
+    const FrameTransform<double> placement = parent.placement * origin;
     Link child{uj.child_link_name, parent.joint, placement, uj.parent_link_name};
     if (uj.type == urdf::Joint::FIXED) {
       fixed.push_back(uj.name);
@@ -301,7 +329,13 @@ Model load_urdf_string(const std::string& xml) {
   std::string messages;
   const urdf::ModelInterfaceSharedPtr parsed = parse_captured(xml, messages);
   if (!parsed) {
-    throw ModelError("not a valid URDF document" + (messages.empty() ? "" : ": " + messages));
+    // urdfdom's XML parser (TinyXML 2.6) gives no line or column and says nothing of truncation;
+    // the document's first well-formedness problem does, and comes first.
+    const std::string problem = detail::xml_problem(xml);
+    std::string why = problem;
+    if (!messages.empty())
+      why += (why.empty() ? "" : " (urdfdom: ") + messages + (why.empty() ? "" : ")");
+    throw ModelError("not a valid URDF document" + (why.empty() ? "" : ": " + why));
   }
   // urdfdom links hold their children by shared_ptr: a self-parented joint or a detached loop
   // makes a cycle that would never be freed. Break the links' child lists on every way out.

@@ -145,11 +145,125 @@ TEST(Topology, RejectsTipNotBelowBase) {
                         {"right tip", "'r_tool'", "does not descend", "'l_1'"});
 }
 
-TEST(Topology, RejectsMimicJointInsideAnArm) {
+TEST(Topology, RejectsMimicJointOfTheOtherArm) {
   const Model m = eacik::load_urdf_string(mini_robot());
-  // With the fingers as tips, the mimic finger joint sits inside the right "arm".
-  expect_topology_error(m, "base_link", "finger_a", "finger_b", {},
-                        {"'finger_mimic'", "mimic", "not supported"});
+  // With the fingers as tips, the mimic finger joint is the right "arm" and follows the left one.
+  expect_topology_error(
+      m, "base_link", "finger_a", "finger_b", {},
+      {"1 mimic joint on the chains", "'finger_mimic'", "follows 'finger'", "other arm"});
+}
+
+// A gripper finger below the tool link, as the tip: its mimic joint follows the other finger,
+// which is on no chain. Refused with what to do; locked, it is folded as a fixed joint.
+TEST(Topology, MimicFingerAsTipNeedsALock) {
+  const Model m = eacik::load_urdf_string(mini_robot());
+  expect_topology_error(m, "base_link", "finger_b", "r_tool", {},
+                        {"'finger_mimic'", "not a free joint of the chains",
+                         "lock 'finger_mimic', or put 'finger' on its chain"});
+  DualArmOptions lock;
+  lock.locked_joints["finger_mimic"] = 0.2;
+  const auto topo = make_dual_arm_topology(m, "base_link", "finger_b", "r_tool", lock);
+  EXPECT_EQ(topo.na(0), 3);
+  EXPECT_TRUE(topo.mimics.empty());
+  EXPECT_EQ(topo.locked.count(m.find_joint("finger_mimic")), 1u);
+}
+
+std::string mimic_of(const std::string& source, const std::string& multiplier = "1",
+                     const std::string& offset = "0") {
+  return "<mimic joint=\"" + source + "\" multiplier=\"" + multiplier + "\" offset=\"" + offset +
+         "\"/>";
+}
+
+// Every mimic joint that cannot follow its source is listed in one message.
+TEST(Topology, OneMessageListsEveryOffendingMimicJoint) {
+  std::string x = "<?xml version=\"1.0\"?><robot name=\"mimics\"><link name=\"base_link\"/>";
+  x += joint("waist_yaw", "revolute", "base_link", "waist");
+  x += joint("waist_m", "revolute", "waist", "chest", mimic_of("l_j1"));  // torso follows arm
+  x += joint("neck", "revolute", "chest", "head");
+  x += joint("l_j1", "revolute", "chest", "l_1");
+  x += joint("l_zero", "revolute", "l_1", "l_2", mimic_of("l_j1", "0", "0.3"));
+  x += joint("l_j2", "revolute", "l_2", "l_3");  // locked at 0.5 below
+  x += joint("l_of_locked", "revolute", "l_3", "l_4", mimic_of("l_j2", "-1", "0.25"));
+  x += joint("l_locked_m", "revolute", "l_4", "l_5", mimic_of("l_j1"));  // locked at 0 below
+  x += joint("l_other", "revolute", "l_5", "l_tool", mimic_of("r_j1"));
+  x += joint("r_j1", "revolute", "chest", "r_1");
+  x += joint("r_off", "revolute", "r_1", "r_tool", mimic_of("neck"));
+  const Model m = eacik::load_urdf_string(x + "</robot>");
+  DualArmOptions o;
+  o.locked_joints["l_j2"] = 0.5;
+  o.locked_joints["l_locked_m"] = 0.0;
+  expect_topology_error(
+      m, "base_link", "l_tool", "r_tool", o,
+      {"6 mimic joints on the chains cannot follow their source", "'waist_m' on the torso chain",
+       "follows 'l_j1', a joint of the left arm chain", "'l_zero' on the left arm chain",
+       "multiplier 0", "lock it at 0.3",
+       "'l_of_locked' on the left arm chain follows 'l_j2', which is locked at 0.5",
+       "lock it too, at = -1 * q['l_j2'] + 0.25 = -0.25", "'l_locked_m'",
+       "is locked, but follows 'l_j1', which is free", "'l_other'", "the other arm",
+       "'r_off' on the right arm chain", "'neck', which is not a free joint of the chains"});
+}
+
+// A locked mimic joint needs its source locked too, at positions that agree.
+TEST(Topology, LockedMimicNeedsALockedSourceThatAgrees) {
+  std::string x = "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"base_link\"/>";
+  x += joint("l_j1", "revolute", "base_link", "l_1");
+  x += joint("l_j2", "revolute", "l_1", "l_2");
+  x += joint("l_m", "revolute", "l_2", "l_tool", mimic_of("l_j2", "-1", "0.25"));
+  x += joint("r_j1", "revolute", "base_link", "r_tool");
+  const Model m = eacik::load_urdf_string(x + "</robot>");
+  DualArmOptions o;
+  o.locked_joints["l_j2"] = 0.5;
+  o.locked_joints["l_m"] = -0.25;
+  const auto topo = make_dual_arm_topology(m, "base_link", "l_tool", "r_tool", o);
+  EXPECT_EQ(topo.arm_names(m, 0), (std::vector<std::string>{"l_j1"}));
+  EXPECT_TRUE(topo.mimics.empty());
+  o.locked_joints["l_m"] = 0.3;
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", o,
+                        {"1 mimic joint", "'l_m'", "is locked at 0.3",
+                         "its source 'l_j2' is locked at 0.5, which puts it at -0.25"});
+  o.locked_joints.erase("l_j2");
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", o,
+                        {"'l_m'", "is locked, but follows 'l_j2', which is free"});
+}
+
+TEST(Topology, MimicRangesThatLeaveTheSourceNoRangeAreRefused) {
+  std::string x = "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"base_link\"/>";
+  x += joint("l_j1", "revolute", "base_link", "l_1");
+  // l_j1 in [-2, 2]; l_m = l_j1 + 5 in [-2, 2] needs l_j1 in [-7, -3].
+  x += joint("l_m", "revolute", "l_1", "l_tool", mimic_of("l_j1", "1", "5"));
+  x += joint("r_j1", "revolute", "base_link", "r_tool");
+  // A mimic without lower and upper limits reads [0, 0]: it would hold its source still.
+  x += "<link name=\"r_f\"/><joint name=\"r_m\" type=\"prismatic\"><parent "
+       "link=\"r_tool\"/><child link=\"r_f\"/><axis xyz=\"0 0 1\"/><limit effort=\"1\" "
+       "velocity=\"1\"/>" +
+       mimic_of("r_j1") + "</joint>";
+  const Model m = eacik::load_urdf_string(x + "</robot>");
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", {},
+                        {"1 mimic joint",
+                         "'l_m' limits [-2, 2] leave its source 'l_j1' the "
+                         "empty range [-2, -3] within its own [-2, 2]"});
+  expect_topology_error(m, "base_link", "l_tool", "r_f", {},
+                        {"2 mimic joints", "'l_m'", "'r_m'", "empty range [0, 0]"});
+}
+
+TEST(Topology, TorsoMimicFollowsANamedTorsoJoint) {
+  std::string x = "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"base_link\"/>";
+  x += joint("waist_yaw", "revolute", "base_link", "waist");
+  x += joint("waist_m", "revolute", "waist", "chest", mimic_of("waist_yaw", "-0.5"));
+  for (const std::string side : {"l", "r"}) {
+    x += joint(side + "_j1", "revolute", "chest", side + "_tool");
+  }
+  const Model m = eacik::load_urdf_string(x + "</robot>");
+  DualArmOptions o;
+  o.torso_joints = {"waist_yaw"};
+  const auto topo = make_dual_arm_topology(m, "base_link", "l_tool", "r_tool", o);
+  EXPECT_EQ(topo.torso_names(m), (std::vector<std::string>{"waist_yaw"}));
+  ASSERT_EQ(topo.mimics.size(), 1u);
+  EXPECT_EQ(topo.mimics[0].source, m.find_joint("waist_yaw"));
+  EXPECT_EQ(topo.mimics[0].multiplier, -0.5);
+  o.torso_joints = {"waist_yaw", "waist_m"};
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", o,
+                        {"torso joint 'waist_m' mimics 'waist_yaw'", "leave it out"});
 }
 
 TEST(Topology, MimicJointOutsideTheChainsIsIgnored) {
@@ -187,7 +301,7 @@ TEST(Topology, RejectsBadTorsoAndLockedNames) {
   lock.locked_joints["l_j1"] = 0.0;
   lock.locked_joints["l_j2"] = 0.0;
   lock.locked_joints["l_j3"] = 0.0;
-  expect_topology_error(m, "base_link", "l_tool", "r_tool", lock, {"left arm", "no movable joint"});
+  expect_topology_error(m, "base_link", "l_tool", "r_tool", lock, {"left arm", "no free joint"});
   // A lock off both chains (the head) or above the base would change nothing: refused.
   lock.locked_joints.clear();
   lock.locked_joints["neck"] = 0.0;

@@ -207,6 +207,53 @@ TEST(Urdf, RejectsMimicsOfThemselvesAndMimicCycles) {
   EXPECT_EQ(m.joints()[m.find_joint("m")].mimic->joint, "src");
 }
 
+std::string joint_at(const std::string& name, const std::string& type, const std::string& parent,
+                     const std::string& child, const std::string& origin,
+                     const std::string& limit = "lower=\"-1\" upper=\"1\"") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><origin " + origin + "/><axis xyz=\"0 0 1\"/><limit " +
+         limit + " effort=\"1\" velocity=\"1\"/></joint>";
+}
+
+// Origins beyond the bound on placements (a model in millimetres, or a corrupt number) are
+// refused by the joint or link, before any kinematics: tip positions would overflow otherwise.
+TEST(Urdf, RejectsOriginsBeyondThePlacementBound) {
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>";
+  const std::string units = "check units (mm instead of m?)";
+  // Two origins of 1.7e308 m in a row, each finite: the first one is named.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"1.7e308 0 0\"") +
+                        joint_at("j2", "revolute", "b", "c", "xyz=\"1.7e308 0 0\"")),
+                  {"joint 'j1' origin", "1e4 m bound on placements", units});
+  expect_rejected(robot(kTwoLinks + joint_at("far", "revolute", "a", "b", "xyz=\"0 1e300 0\"")),
+                  {"joint 'far' origin xyz=\"0 1e+300 0\"", "1e4 m bound"});
+  // A fixed joint's origin is named too, not the movable joint it is folded into.
+  expect_rejected(robot(links +
+                        "<joint name=\"mount\" type=\"fixed\"><parent link=\"a\"/><child "
+                        "link=\"b\"/><origin xyz=\"0 0 -2e4\"/></joint>" +
+                        joint_at("j", "revolute", "b", "c", "xyz=\"0 0 0\"")),
+                  {"joint 'mount' origin", "1e4 m bound"});
+  // Each origin within the bound, their sum along the path beyond it: the link is named.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"6000 0 0\"") +
+                        joint_at("j2", "revolute", "b", "c", "xyz=\"0 6000 0\"")),
+                  {"link 'c' can be 12000 m from the root link 'a'", "'j2'", "1e4 m bound"});
+  // Prismatic travel counts towards the reach.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"9000 0 0\"") +
+                        joint_at("slide", "prismatic", "b", "c", "xyz=\"0 0 0\"",
+                                 "lower=\"-2000\" upper=\"1\"")),
+                  {"link 'c' can be 11000 m", "prismatic travel", "1e4 m bound"});
+  // Non-finite xyz or rpy: refused by the joint.
+  for (const std::string origin :
+       {"xyz=\"nan 0 0\"", "xyz=\"0 inf 0\"", "rpy=\"0 nan 0\"", "xyz=\"1e309 0 0\""}) {
+    expect_rejected(robot(kTwoLinks + joint_at("bad", "revolute", "a", "b", origin)),
+                    {"joint 'bad'", "non-finite origin"});
+  }
+  // Large but within the bound: loads, and the kinematics stay finite.
+  const Model m = eacik::load_urdf_string(
+      robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"5000 0 0\"") +
+            joint_at("j2", "revolute", "b", "c", "xyz=\"0 4999 0\"")));
+  EXPECT_TRUE(m.link_pose("c", Eigen::Vector2d(0.3, -0.2)).translation.allFinite());
+}
+
 TEST(Urdf, RejectsNegativeEffortLimit) {
   expect_rejected(robot(kTwoLinks + revolute("weak", "a", "b", "0 0 1",
                                              "lower=\"-1\" upper=\"1\" effort=\"-5\" "
@@ -273,6 +320,27 @@ TEST(Model, HandAssembledModelsAreChecked) {
                  "invalid range [1.0000000000000002, 1]");
   expect_refused([](auto&, auto& l, auto&) { l[2].parent_link = "ghost"; }, "'ghost'");
   expect_refused([](auto&, auto&, auto& root) { root = "nowhere"; }, "'nowhere'");
+  // The bound on placements holds for hand-assembled models too.
+  expect_refused([](auto& j, auto&, auto&) { j[1].placement.translation.x() = 1.7e308; },
+                 "'bc' placement translation (1.7e+308 0 0) is beyond the 1e4 m bound");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[0].placement.translation.x() = 6e3;
+        j[1].placement.translation.y() = 6e3;
+      },
+      "'bc' can be 12000 m from the root link along its placements, beyond the 1e4 m bound");
+  expect_refused([](auto&, auto& l, auto&) { l[2].placement.translation.z() = 2e4; },
+                 "link 'c' placement translation (0 0 20000) is beyond the 1e4 m bound");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[1].mimic = eacik::Mimic{"ab", std::numeric_limits<double>::quiet_NaN(), 0.0};
+      },
+      "'bc' has a non-finite mimic multiplier nan");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[1].mimic = eacik::Mimic{"zz", 1.0, 0.0};
+      },
+      "'bc' mimics 'zz', which is not a movable joint");
 }
 
 namespace {

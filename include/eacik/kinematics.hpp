@@ -92,10 +92,21 @@ class DualArmKinematics {
     Matrix3 R;
     Vector3 p;
   };
+  // Which joint position drives a segment, on chains with mimic joints: q = multiplier *
+  // (column `column` of the chain's joint vector, torso first) + offset.
+  struct Drive {
+    int column;
+    Scalar multiplier;
+    Scalar offset;
+  };
 
   template <bool kWithJacobian>
   bool run(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
            Tip& right) const;
+  // run() on chains with mimic joints (more segments than columns).
+  template <bool kWithJacobian>
+  void run_coupled(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right,
+                   Tip& left, Tip& right) const;
   // Moves `pose` through segment s at position q (cq, sq its cosine and sine); returns the joint
   // axis in the base frame and writes the joint origin (before motion) to `origin`.
   static Vector3 advance(const Segment& s, Scalar q, Scalar cq, Scalar sq, Pose& pose,
@@ -107,6 +118,9 @@ class DualArmKinematics {
   std::array<int, 2> na_{{0, 0}};
   std::vector<Segment> torso_;
   std::array<std::vector<Segment>, 2> arm_;
+  bool coupled_ = false;  // some segment is a mimic joint: run_coupled() with the drives below
+  std::vector<Drive> torso_drive_;
+  std::array<std::vector<Drive>, 2> arm_drive_;
   std::array<Pose, 2> tip_;  // last arm joint frame -> tool frame
   TorsoVector torso_lower_, torso_upper_, torso_vmax_;
   std::array<ArmVector, 2> arm_lower_, arm_upper_, arm_vmax_;
@@ -169,19 +183,44 @@ DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
   if (base < 0) throw ModelError("kinematics: no base link '" + topology.base_link + "'");
   const auto is_locked = [&](int j) { return topology.locked.count(j) != 0; };
 
+  // Column of a free joint in arm k's Jacobian (torso first), or -1.
+  const auto column = [&](int k, int j) {
+    const auto t = std::find(topology.torso.begin(), topology.torso.end(), j);
+    if (t != topology.torso.end()) return static_cast<int>(t - topology.torso.begin());
+    const auto& arm = topology.arms[k];
+    const auto a = std::find(arm.begin(), arm.end(), j);
+    return a != arm.end() ? nb_ + static_cast<int>(a - arm.begin()) : -1;
+  };
   // Fold fixed and locked joints into the placement of the next joint used by the chain.
   // `acc` is the transform from the last chain frame to the current point of the walk.
+  // k: the arm whose columns the chain's joints may use (0 for the torso chain, whose joints
+  // have torso columns only).
   const auto walk = [&](const std::vector<int>& path, FrameTransform<double> acc,
-                        std::vector<Segment>& segments) {
+                        std::vector<Segment>& segments, std::vector<Drive>& drives, int k,
+                        bool torso) {
     for (int j : path) {
       const Joint& joint = model.joints()[j];
       acc = acc * joint.placement;
       if (is_locked(j)) {
         acc = acc * joint_motion<double>(joint.type, joint.axis, topology.locked.at(j));
-      } else {
-        segments.push_back(make_segment(acc, joint));
-        acc = FrameTransform<double>{};
+        continue;
       }
+      Drive drive{column(k, j), Scalar(1), Scalar(0)};
+      if (drive.column < 0) {
+        for (const ChainMimic& m : topology.mimics) {
+          if (m.joint != j) continue;
+          drive = Drive{column(k, m.source), Scalar(m.multiplier), Scalar(m.offset)};
+          coupled_ = true;
+        }
+      }
+      if (drive.column < 0 || (torso && drive.column >= nb_)) {
+        throw ModelError("kinematics: joint '" + joint.name +
+                         "' on a chain is neither one of its joints, nor locked, nor a mimic of "
+                         "one of them in the topology");
+      }
+      segments.push_back(make_segment(acc, joint));
+      drives.push_back(drive);
+      acc = FrameTransform<double>{};
     }
     return acc;
   };
@@ -189,11 +228,11 @@ DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
   model.joint_path(topology.base_link, topology.split_link, shared);
   // The first joint below the base is placed relative to the base's carrying joint frame.
   const FrameTransform<double> split_acc =
-      walk(shared, model.links()[base].placement.inverse(), torso_);
+      walk(shared, model.links()[base].placement.inverse(), torso_, torso_drive_, 0, true);
   for (int k = 0; k < 2; ++k) {
     std::vector<int> own;
     model.joint_path(topology.split_link, topology.tip_links[k], own);
-    const FrameTransform<double> tip_acc = walk(own, split_acc, arm_[k]);
+    const FrameTransform<double> tip_acc = walk(own, split_acc, arm_[k], arm_drive_[k], k, false);
     const FrameTransform<double> tip =
         tip_acc * model.links()[model.find_link(topology.tip_links[k])].placement;
     tip_[k] = Pose{tip.rotation.cast<Scalar>(), tip.translation.cast<Scalar>()};
@@ -202,23 +241,24 @@ DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
   torso_lower_.resize(nb_);
   torso_upper_.resize(nb_);
   torso_vmax_.resize(nb_);
+  // Limits narrowed by those of the mimic joints that follow a joint.
   for (int i = 0; i < nb_; ++i) {
-    const Joint& j = model.joints()[topology.torso[i]];
-    torso_lower_[i] = Scalar(j.lower);
-    torso_upper_[i] = Scalar(j.upper);
-    torso_vmax_[i] = Scalar(j.velocity_limit);
-    torso_names_.push_back(j.name);
+    const JointBounds b = topology.bounds(model, topology.torso[i]);
+    torso_lower_[i] = Scalar(b.lower);
+    torso_upper_[i] = Scalar(b.upper);
+    torso_vmax_[i] = Scalar(b.velocity);
+    torso_names_.push_back(model.joints()[topology.torso[i]].name);
   }
   for (int k = 0; k < 2; ++k) {
     arm_lower_[k].resize(na_[k]);
     arm_upper_[k].resize(na_[k]);
     arm_vmax_[k].resize(na_[k]);
     for (int i = 0; i < na_[k]; ++i) {
-      const Joint& j = model.joints()[topology.arms[k][i]];
-      arm_lower_[k][i] = Scalar(j.lower);
-      arm_upper_[k][i] = Scalar(j.upper);
-      arm_vmax_[k][i] = Scalar(j.velocity_limit);
-      arm_names_[k].push_back(j.name);
+      const JointBounds b = topology.bounds(model, topology.arms[k][i]);
+      arm_lower_[k][i] = Scalar(b.lower);
+      arm_upper_[k][i] = Scalar(b.upper);
+      arm_vmax_[k][i] = Scalar(b.velocity);
+      arm_names_[k].push_back(model.joints()[topology.arms[k][i]].name);
     }
   }
 }
@@ -276,6 +316,10 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
   if (kWithJacobian &&
       (left.jacobian.cols() != nb_ + na_[0] || right.jacobian.cols() != nb_ + na_[1])) {
     return false;
+  }
+  if (coupled_) {
+    run_coupled<kWithJacobian>(qb, q_left, q_right, left, right);
+    return true;
   }
   // The Jacobian itself is the scratch space: each column first holds the joint axis (angular
   // rows) and origin (linear rows) in the base frame, until the tip position is known.
@@ -343,6 +387,70 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
     }
   }
   return true;
+}
+
+template <int NB, int NA, typename Scalar>
+template <bool kWithJacobian>
+void DualArmKinematics<NB, NA, Scalar>::run_coupled(const TorsoVector& qb, const ArmVector& q_left,
+                                                    const ArmVector& q_right, Tip& left,
+                                                    Tip& right) const {
+  // A column sums what each segment it drives contributes, times the segment's multiplier m: a
+  // revolute segment of axis a through o gives a and a x o, a slide of axis a gives 0 and -a.
+  // The linear rows hold the second sum until the tip p is known, then become A x p - M: the
+  // geometric column a x (p - o), or a for a slide, summed with the same multipliers.
+  constexpr int kTrig = 16;
+  Scalar qs[kTrig], sn[kTrig], cs[kTrig];
+  Vector3 origin;
+  const auto walk = [&](const std::vector<Segment>& segments, const std::vector<Drive>& drives,
+                        const ArmVector& qa, Pose& pose, Tip& tip) {
+    const int n = static_cast<int>(segments.size());
+    for (int i = 0; i < n; ++i) {
+      const int t = i % kTrig;
+      if (t == 0) {
+        const int len = std::min(kTrig, n - i);
+        for (int c = 0; c < len; ++c) {
+          const Drive& d = drives[i + c];
+          qs[c] = d.multiplier * (d.column < nb_ ? qb[d.column] : qa[d.column - nb_]) + d.offset;
+        }
+        detail::sincos_batch(qs, sn, cs, len);
+      }
+      const Segment& s = segments[i];
+      const Vector3 axis = advance(s, qs[t], cs[t], sn[t], pose, origin);
+      if constexpr (kWithJacobian) {
+        const Drive& d = drives[i];
+        if (s.motion == Motion::Slide) {
+          tip.jacobian.template block<3, 1>(0, d.column) -= d.multiplier * axis;
+        } else {
+          tip.jacobian.template block<3, 1>(3, d.column) += d.multiplier * axis;
+          tip.jacobian.template block<3, 1>(0, d.column) += d.multiplier * axis.cross(origin);
+        }
+      }
+    }
+  };
+  if constexpr (kWithJacobian) {
+    left.jacobian.setZero();
+    right.jacobian.setZero();
+  }
+  Pose torso_end{Matrix3::Identity(), Vector3::Zero()};
+  walk(torso_, torso_drive_, q_left, torso_end, left);  // torso drives use torso columns only
+  if constexpr (kWithJacobian) right.jacobian.leftCols(nb_) = left.jacobian.leftCols(nb_);
+  std::array<Tip*, 2> out{&left, &right};
+  const std::array<const ArmVector*, 2> q{&q_left, &q_right};
+  for (int k = 0; k < 2; ++k) {
+    Pose pose = torso_end;
+    walk(arm_[k], arm_drive_[k], *q[k], pose, *out[k]);
+    out[k]->position.noalias() = pose.p + pose.R * tip_[k].p;
+    out[k]->rotation.noalias() = pose.R * tip_[k].R;
+    if constexpr (kWithJacobian) {
+      auto& J = out[k]->jacobian;
+      const Vector3 tip_p = out[k]->position;
+      for (int c = 0; c < nb_ + na_[k]; ++c) {
+        const Vector3 a = J.template block<3, 1>(3, c);
+        const Vector3 m = J.template block<3, 1>(0, c);
+        J.template block<3, 1>(0, c) = a.cross(tip_p) - m;
+      }
+    }
+  }
 }
 
 template <int NB, int NA, typename Scalar>

@@ -10,6 +10,11 @@
 
 namespace eacik {
 
+/// Bound on placements [m]: every joint origin (and link placement) is at most this far from its
+/// parent frame, and every link at most this far from the root link along its path (origins plus
+/// prismatic travel), so that tip positions and pose errors stay finite with a wide margin.
+constexpr double kMaxPlacement = 1e4;
+
 /// Rigid transform a_T_b: rotation and translation of frame b expressed in frame a.
 template <typename Scalar = double>
 struct FrameTransform {
@@ -90,8 +95,8 @@ class Model {
  public:
   Model() = default;
   /// Assemble a model; joints and links must be depth-first with parents first (the loader's job).
-  /// Throws ModelError naming the joint or link whose indices, axis, placement, range or velocity
-  /// limit is invalid.
+  /// Throws ModelError naming the joint or link whose indices, axis, placement (non-finite, or
+  /// beyond kMaxPlacement), range, velocity limit or mimic is invalid.
   Model(std::string name, std::string root_link, std::vector<Joint> joints, std::vector<Link> links,
         std::vector<std::string> fixed_joints = {});
 
