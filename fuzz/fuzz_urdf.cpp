@@ -191,7 +191,12 @@ bool model_error_ok(const char* stage, F&& f) {
 
 bool same_topology(const DualArmTopology& a, const DualArmTopology& b) {
   return a.base_link == b.base_link && a.tip_links == b.tip_links && a.split_link == b.split_link &&
-         a.torso == b.torso && a.arms == b.arms && a.locked == b.locked;
+         a.torso == b.torso && a.arms == b.arms && a.locked == b.locked &&
+         std::equal(a.mimics.begin(), a.mimics.end(), b.mimics.begin(), b.mimics.end(),
+                    [](const eacik::ChainMimic& x, const eacik::ChainMimic& y) {
+                      return x.joint == y.joint && x.source == y.source &&
+                             x.multiplier == y.multiplier && x.offset == y.offset;
+                    });
 }
 
 Eigen::VectorXd pick(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int which) {
@@ -208,7 +213,8 @@ struct Output {
 };
 
 // base_T_tip from Model::link_pose (generic joint_motion, an independent implementation) at the
-// configuration the kinematics see: torso/arm positions, locked values, every other joint at 0.
+// configuration the kinematics see: torso/arm positions, locked values, mimic joints on the
+// chains moved with their source, every other joint at 0.
 // False when link_pose cannot tell (a floating or planar joint above the base link).
 bool reference_tip(const Model& m, const DualArmTopology& topo, const Eigen::VectorXd& qb,
                    const Eigen::VectorXd& ql, const Eigen::VectorXd& qr, int arm,
@@ -218,6 +224,7 @@ bool reference_tip(const Model& m, const DualArmTopology& topo, const Eigen::Vec
   for (int i = 0; i < topo.nb(); ++i) q[topo.torso[i]] = qb[i];
   for (int i = 0; i < topo.na(0); ++i) q[topo.arms[0][i]] = ql[i];
   for (int i = 0; i < topo.na(1); ++i) q[topo.arms[1][i]] = qr[i];
+  for (const auto& mm : topo.mimics) q[mm.joint] = mm.multiplier * q[mm.source] + mm.offset;
   return model_error_ok("Model::link_pose", [&] {
     base_T_tip = m.link_pose(topo.base_link, q).inverse() * m.link_pose(topo.tip_links[arm], q);
   });

@@ -124,6 +124,68 @@ TEST(Urdf, RejectsDocumentsThatAreNotUrdf) {
   expect_rejected("<robot name=\"r\"><link name=\"a\"/>", {"not a valid URDF"});
 }
 
+// Documents that are not XML, or broken XML, are refused with the line and column (1-based) of
+// the problem, and a document cut short says so.
+TEST(Urdf, ParserMessagesGiveLineAndColumn) {
+  expect_rejected("", {"not a valid URDF document: the document is empty"});
+  expect_rejected(" \n\t", {"the document is whitespace only"});
+  expect_rejected("this is not xml", {"line 1, column 1: text before the root element",
+                                      "\"this is not xml\"", "is this an XML file?"});
+  expect_rejected("\x89PNG\r\n\x1a\n", {"line 1, column 1", "\"\\x89PNG\""});
+  expect_rejected(std::string("\xff\xfe<\x00r", 5), {"NUL byte"});
+  expect_rejected("\xff\xfe<", {"UTF-16", "save it as UTF-8"});
+  expect_rejected(
+      "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n",
+      {"the document ends early (truncated?) at line 4, column 1",
+       "inside <link> opened at line 3, column 3", "the outermost <robot> at line 2, column 1"});
+  expect_rejected("<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"revo",
+                  {"ends early (truncated?) at line 3, column 29",
+                   "inside the value of the attribute 'type' of <joint> opened at line 3, "
+                   "column 24"});
+  expect_rejected("<robot name=\"r\"><!-- a note", {"ends early",
+                                                    "inside a comment opened at "
+                                                    "line 1, column 17"});
+  expect_rejected("<robot name=\"r\">\n<link name=\"a\"></joint></robot>",
+                  {"line 2, column 16: the end tag </joint> does not match <link> opened at line "
+                   "2, column 1"});
+  expect_rejected("<robot name=\"r\"><link name=\"a\" name=\"b\"/></robot>",
+                  {"line 1, column 32: <link> has the attribute 'name' twice"});
+  expect_rejected("<robot name=\"r\"><link name/></robot>",
+                  {"line 1, column 27", "'name' of <link>", "where '=' and a value are expected"});
+  // Columns count characters, not bytes: "é" is one.
+  expect_rejected(
+      "<robot name=\"r\">\n<link name=\"\xc3\xa9\"/><joint na",
+      {"at line 2, column 26, inside the start tag <joint opened at line 2, column 17"});
+  // Well-formed XML that is not URDF keeps urdfdom's word for it.
+  expect_rejected("<html><body>hello</body></html>", {"not a valid URDF", "robot"});
+}
+
+// The shipped model cut at every 7th byte and at each of the last 64: every cut that leaves
+// </robot> incomplete is refused as ending early, with a line and column, and none crashes.
+TEST(Urdf, TruncatedDocumentsSayTheyEndEarly) {
+  std::ifstream in(eacik_test::model_path(eacik_test::kPaperModel), std::ios::binary);
+  std::stringstream content;
+  content << in.rdbuf();
+  const std::string xml = content.str();
+  const std::size_t end = xml.rfind("</robot>") + std::string("</robot>").size();
+  ASSERT_GT(end, 1000u);
+  int cuts = 0;
+  for (std::size_t n = 1; n < end; n += (n + 64 < end ? 7 : 1)) {
+    ++cuts;
+    try {
+      (void)eacik::load_urdf_string(xml.substr(0, n));
+      ADD_FAILURE() << "the model cut at " << n << " bytes loaded";
+    } catch (const ModelError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("ends early (truncated?) at line "), std::string::npos)
+          << "cut at " << n << ": " << what;
+      EXPECT_NE(what.find(", column "), std::string::npos) << "cut at " << n << ": " << what;
+    }
+  }
+  EXPECT_GT(cuts, 2800);
+  EXPECT_NO_THROW((void)eacik::load_urdf_string(xml.substr(0, end)));
+}
+
 TEST(Urdf, RejectsAMissingFile) {
   try {
     (void)eacik::load_urdf_file("/nonexistent/robot.urdf");
