@@ -39,7 +39,8 @@ target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 # include/eacik/instances.hpp declares (src/instances/), installed with it so that a user's file
 # that includes the headers does not instantiate the pipeline again.
 file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
-add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp ${EACIK_INSTANCE_SOURCES})
+add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp src/xml_check.cpp
+                  ${EACIK_INSTANCE_SOURCES})
 add_library(eacik::eacik ALIAS eacik)
 target_compile_features(eacik PUBLIC cxx_std_17)
 set_target_properties(eacik PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON

@@ -124,6 +124,68 @@ TEST(Urdf, RejectsDocumentsThatAreNotUrdf) {
   expect_rejected("<robot name=\"r\"><link name=\"a\"/>", {"not a valid URDF"});
 }
 
+// Documents that are not XML, or broken XML, are refused with the line and column (1-based) of
+// the problem, and a document cut short says so.
+TEST(Urdf, ParserMessagesGiveLineAndColumn) {
+  expect_rejected("", {"not a valid URDF document: the document is empty"});
+  expect_rejected(" \n\t", {"the document is whitespace only"});
+  expect_rejected("this is not xml", {"line 1, column 1: text before the root element",
+                                      "\"this is not xml\"", "is this an XML file?"});
+  expect_rejected("\x89PNG\r\n\x1a\n", {"line 1, column 1", "\"\\x89PNG\""});
+  expect_rejected(std::string("\xff\xfe<\x00r", 5), {"NUL byte"});
+  expect_rejected("\xff\xfe<", {"UTF-16", "save it as UTF-8"});
+  expect_rejected(
+      "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n",
+      {"the document ends early (truncated?) at line 4, column 1",
+       "inside <link> opened at line 3, column 3", "the outermost <robot> at line 2, column 1"});
+  expect_rejected("<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"revo",
+                  {"ends early (truncated?) at line 3, column 29",
+                   "inside the value of the attribute 'type' of <joint> opened at line 3, "
+                   "column 24"});
+  expect_rejected("<robot name=\"r\"><!-- a note", {"ends early",
+                                                    "inside a comment opened at "
+                                                    "line 1, column 17"});
+  expect_rejected("<robot name=\"r\">\n<link name=\"a\"></joint></robot>",
+                  {"line 2, column 16: the end tag </joint> does not match <link> opened at line "
+                   "2, column 1"});
+  expect_rejected("<robot name=\"r\"><link name=\"a\" name=\"b\"/></robot>",
+                  {"line 1, column 32: <link> has the attribute 'name' twice"});
+  expect_rejected("<robot name=\"r\"><link name/></robot>",
+                  {"line 1, column 27", "'name' of <link>", "where '=' and a value are expected"});
+  // Columns count characters, not bytes: "é" is one.
+  expect_rejected(
+      "<robot name=\"r\">\n<link name=\"\xc3\xa9\"/><joint na",
+      {"at line 2, column 26, inside the start tag <joint opened at line 2, column 17"});
+  // Well-formed XML that is not URDF keeps urdfdom's word for it.
+  expect_rejected("<html><body>hello</body></html>", {"not a valid URDF", "robot"});
+}
+
+// The shipped model cut at every 7th byte and at each of the last 64: every cut that leaves
+// </robot> incomplete is refused as ending early, with a line and column, and none crashes.
+TEST(Urdf, TruncatedDocumentsSayTheyEndEarly) {
+  std::ifstream in(eacik_test::model_path(eacik_test::kPaperModel), std::ios::binary);
+  std::stringstream content;
+  content << in.rdbuf();
+  const std::string xml = content.str();
+  const std::size_t end = xml.rfind("</robot>") + std::string("</robot>").size();
+  ASSERT_GT(end, 1000u);
+  int cuts = 0;
+  for (std::size_t n = 1; n < end; n += (n + 64 < end ? 7 : 1)) {
+    ++cuts;
+    try {
+      (void)eacik::load_urdf_string(xml.substr(0, n));
+      ADD_FAILURE() << "the model cut at " << n << " bytes loaded";
+    } catch (const ModelError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("ends early (truncated?) at line "), std::string::npos)
+          << "cut at " << n << ": " << what;
+      EXPECT_NE(what.find(", column "), std::string::npos) << "cut at " << n << ": " << what;
+    }
+  }
+  EXPECT_GT(cuts, 2800);
+  EXPECT_NO_THROW((void)eacik::load_urdf_string(xml.substr(0, end)));
+}
+
 TEST(Urdf, RejectsAMissingFile) {
   try {
     (void)eacik::load_urdf_file("/nonexistent/robot.urdf");
@@ -207,6 +269,53 @@ TEST(Urdf, RejectsMimicsOfThemselvesAndMimicCycles) {
   EXPECT_EQ(m.joints()[m.find_joint("m")].mimic->joint, "src");
 }
 
+std::string joint_at(const std::string& name, const std::string& type, const std::string& parent,
+                     const std::string& child, const std::string& origin,
+                     const std::string& limit = "lower=\"-1\" upper=\"1\"") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><origin " + origin + "/><axis xyz=\"0 0 1\"/><limit " +
+         limit + " effort=\"1\" velocity=\"1\"/></joint>";
+}
+
+// Origins beyond the bound on placements (a model in millimetres, or a corrupt number) are
+// refused by the joint or link, before any kinematics: tip positions would overflow otherwise.
+TEST(Urdf, RejectsOriginsBeyondThePlacementBound) {
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>";
+  const std::string units = "check units (mm instead of m?)";
+  // Two origins of 1.7e308 m in a row, each finite: the first one is named.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"1.7e308 0 0\"") +
+                        joint_at("j2", "revolute", "b", "c", "xyz=\"1.7e308 0 0\"")),
+                  {"joint 'j1' origin", "1e4 m bound on placements", units});
+  expect_rejected(robot(kTwoLinks + joint_at("far", "revolute", "a", "b", "xyz=\"0 1e300 0\"")),
+                  {"joint 'far' origin xyz=\"0 1e+300 0\"", "1e4 m bound"});
+  // A fixed joint's origin is named too, not the movable joint it is folded into.
+  expect_rejected(robot(links +
+                        "<joint name=\"mount\" type=\"fixed\"><parent link=\"a\"/><child "
+                        "link=\"b\"/><origin xyz=\"0 0 -2e4\"/></joint>" +
+                        joint_at("j", "revolute", "b", "c", "xyz=\"0 0 0\"")),
+                  {"joint 'mount' origin", "1e4 m bound"});
+  // Each origin within the bound, their sum along the path beyond it: the link is named.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"6000 0 0\"") +
+                        joint_at("j2", "revolute", "b", "c", "xyz=\"0 6000 0\"")),
+                  {"link 'c' can be 12000 m from the root link 'a'", "'j2'", "1e4 m bound"});
+  // Prismatic travel counts towards the reach.
+  expect_rejected(robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"9000 0 0\"") +
+                        joint_at("slide", "prismatic", "b", "c", "xyz=\"0 0 0\"",
+                                 "lower=\"-2000\" upper=\"1\"")),
+                  {"link 'c' can be 11000 m", "prismatic travel", "1e4 m bound"});
+  // Non-finite xyz or rpy: refused by the joint.
+  for (const std::string origin :
+       {"xyz=\"nan 0 0\"", "xyz=\"0 inf 0\"", "rpy=\"0 nan 0\"", "xyz=\"1e309 0 0\""}) {
+    expect_rejected(robot(kTwoLinks + joint_at("bad", "revolute", "a", "b", origin)),
+                    {"joint 'bad'", "non-finite origin"});
+  }
+  // Large but within the bound: loads, and the kinematics stay finite.
+  const Model m = eacik::load_urdf_string(
+      robot(links + joint_at("j1", "revolute", "a", "b", "xyz=\"5000 0 0\"") +
+            joint_at("j2", "revolute", "b", "c", "xyz=\"0 4999 0\"")));
+  EXPECT_TRUE(m.link_pose("c", Eigen::Vector2d(0.3, -0.2)).translation.allFinite());
+}
+
 TEST(Urdf, RejectsNegativeEffortLimit) {
   expect_rejected(robot(kTwoLinks + revolute("weak", "a", "b", "0 0 1",
                                              "lower=\"-1\" upper=\"1\" effort=\"-5\" "
@@ -273,6 +382,27 @@ TEST(Model, HandAssembledModelsAreChecked) {
                  "invalid range [1.0000000000000002, 1]");
   expect_refused([](auto&, auto& l, auto&) { l[2].parent_link = "ghost"; }, "'ghost'");
   expect_refused([](auto&, auto&, auto& root) { root = "nowhere"; }, "'nowhere'");
+  // The bound on placements holds for hand-assembled models too.
+  expect_refused([](auto& j, auto&, auto&) { j[1].placement.translation.x() = 1.7e308; },
+                 "'bc' placement translation (1.7e+308 0 0) is beyond the 1e4 m bound");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[0].placement.translation.x() = 6e3;
+        j[1].placement.translation.y() = 6e3;
+      },
+      "'bc' can be 12000 m from the root link along its placements, beyond the 1e4 m bound");
+  expect_refused([](auto&, auto& l, auto&) { l[2].placement.translation.z() = 2e4; },
+                 "link 'c' placement translation (0 0 20000) is beyond the 1e4 m bound");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[1].mimic = eacik::Mimic{"ab", std::numeric_limits<double>::quiet_NaN(), 0.0};
+      },
+      "'bc' has a non-finite mimic multiplier nan");
+  expect_refused(
+      [](auto& j, auto&, auto&) {
+        j[1].mimic = eacik::Mimic{"zz", 1.0, 0.0};
+      },
+      "'bc' mimics 'zz', which is not a movable joint");
 }
 
 namespace {
