@@ -270,7 +270,7 @@ inline Episode make_episode(const GeneratedRobot& r, std::uint64_t seed) {
 /// at most 0.9 m x 0.4 rad = 0.36 m at the hand; it decays at the slow pole
 /// omega / (xi + sqrt(xi^2 - 1)) = 8.04 1/s, to 1e-4 m in ln(0.36 / 1e-4) / 8.04 = 1.02 s.
 inline double shaper_settling_time(const eacik::SolverParams& p, double max_speed) {
-  const double xi = std::max(1.0, p.shaper_damping), w = p.shaper_frequency;
+  const double xi = std::max(1.0, p.shaper.damping), w = p.shaper.frequency;
   const double slow = w / (xi + std::sqrt(xi * xi - 1.0));
   const double lag = 0.9 * 2.0 * xi * max_speed / w;
   return std::max(0.3, std::log(std::max(1.0, lag / 1e-4)) / slow);

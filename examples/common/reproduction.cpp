@@ -59,6 +59,7 @@ bool parse_options(int argc, char** argv, const std::set<std::string>& allowed,
       if (key == "--gain") o.gain = std::stod(v);
       if (key == "--integrator") o.integrator = v;
       if (key == "--eac-inverse") o.eac_inverse = v;
+      if (key == "--limits") o.limits = v;
       if (key == "--repeats") o.repeats = std::stoi(v);
       if (key == "--threads") o.threads = std::stoi(v);
       if (key == "--out") o.out = v;
@@ -71,6 +72,9 @@ bool parse_options(int argc, char** argv, const std::set<std::string>& allowed,
     }
     if (!o.eac_inverse.empty() && o.eac_inverse != "min_norm" && o.eac_inverse != "task_weighted") {
       throw std::invalid_argument("--eac-inverse must be min_norm or task_weighted");
+    }
+    if (o.limits != "in_solve" && o.limits != "after") {
+      throw std::invalid_argument("--limits must be in_solve or after");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n\n%s", e.what(), usage.c_str());
@@ -93,6 +97,7 @@ eacik::SolverParams params_for(MethodId m, const Options& o) {
   }
   if (o.eac_inverse == "task_weighted") p.eac.inverse = eacik::ReducedInverse::TaskWeighted;
   if (o.eac_inverse == "min_norm") p.eac.inverse = eacik::ReducedInverse::MinimumNorm;
+  p.limits.saturate_in_solve = o.limits == "in_solve";
   return p;
 }
 
@@ -418,6 +423,8 @@ std::string options_help(const Options& d) {
       "  --eac-inverse I   min_norm (the paper's N+) | task_weighted: right inverse of N\n"
       "                    in both EAC-IK methods (default: each method's own: min_norm\n"
       "                    for eac_paper, task_weighted for eac_recommended; docs/solver.md)\n"
+      "  --limits L        in_solve (default: the limit-aware solve, every method) | after\n"
+      "                    (rates clamped after the solve, as the paper does)\n"
       "  --threads N       worker threads (default %d)\n"
       "  --out DIR         output directory (default %s)\n",
       d.duration, d.seed, d.gain, d.threads, d.out.c_str());
@@ -446,7 +453,7 @@ int table_main(int argc, char** argv, const TableProgram& p) {
   int code = 0;
   if (!parse_options(argc, argv,
                      {"--duration", "--snr", "--seed", "--gamma", "--gain", "--integrator",
-                      "--eac-inverse", "--repeats", "--threads", "--out"},
+                      "--eac-inverse", "--limits", "--repeats", "--threads", "--out"},
                      usage, o, code)) {
     return code;
   }
@@ -495,7 +502,7 @@ int sweep_main(int argc, char** argv, const SweepProgram& p) {
       std::string("usage: ") + p.name + " [options]\n" + p.description + options_help(o);
   int code = 0;
   std::set<std::string> allowed{"--duration",    "--seed",    "--gain", "--integrator",
-                                "--eac-inverse", "--threads", "--out"};
+                                "--eac-inverse", "--limits", "--threads", "--out"};
   allowed.insert(std::string(p.param) == "snr" ? "--gamma" : "--snr");
   if (!parse_options(argc, argv, allowed,
                      usage + (std::string(p.param) == "snr"

@@ -25,6 +25,7 @@ struct Options {
   double gain = 150.0;      ///< k [1/s]
   std::string integrator;   ///< "" = each method's own, else euler | abm for all
   std::string eac_inverse;  ///< "" = each method's own, else min_norm | task_weighted for EAC-IK
+  std::string limits = "in_solve";  ///< in_solve (the limit-aware solve) | after (clamped after)
   int repeats = 3;          ///< runs per method for the step time
   int threads = 2;          ///< worker threads
   std::string out;          ///< output directory
