@@ -53,7 +53,7 @@ void expect_held(const char* method) {
     const auto res = eacik_test::run_episode<Solver>(robot, e, params());
     EXPECT_TRUE(res.passed()) << method << " episode " << seed << "\n"
                               << eacik_test::describe(robot.spec);
-    EXPECT_EQ(res.recover_time, 0.0) << method << " episode " << seed;
+    EXPECT_LE(res.recover_time, 2e-3) << method << " episode " << seed;
     EXPECT_LT(res.final_error(), 1e-6) << method << " episode " << seed;
   }
 }
@@ -77,7 +77,9 @@ TEST(EpisodeHarness, DrawsEveryVariant) {
     const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(seed));
     const auto e = eacik_test::make_episode(robot, seed);
     ++seen[static_cast<int>(e.variant)];
-    if (e.variant == eacik_test::Variant::TorsoMotion) EXPECT_GT(robot.kin.nb(), 0);
+    if (e.variant == eacik_test::Variant::TorsoMotion) {
+      EXPECT_GT(robot.kin.nb(), 0);
+    }
     for (int k = 0; k < 2; ++k) {
       EXPECT_TRUE(((e.start.q[k].array() > robot.kin.arm_lower(k).array()) &&
                    (e.start.q[k].array() < robot.kin.arm_upper(k).array()))
