@@ -284,17 +284,14 @@ TEST(Hostile, OneHandOutOfReachIsReportedAndTheBaselinesKeepTheOther) {
               << eacik::to_string(znn_status) << "), DLS " << dls << " ("
               << eacik::to_string(dls_status) << "), right " << far[0] << " / " << far[1] << " / "
               << far[2] << " / " << far[3] << ";";
-    // A target a tenth of a metre or more away is reported, except by ZNN, which measures no
-    // rank loss (docs/solver.md, "Baselines"); at 0.3 m the paper's EAC-IK ends 7 mm from it,
-    // blocked by joint limits, and reads Limited.
+    // A target a tenth of a metre or more away is reported: Degraded where the arm nears rank
+    // loss, Limited where the limit-aware solve holds joints at their limits and scales the
+    // task; never Ok. ZNN measures no rank loss (docs/solver.md, "Baselines"): never Degraded.
     const StepStatus statuses[4] = {rec_status, pap_status, znn_status, dls_status};
     for (int m = 0; m < 4; ++m) {
       if (far[m] < 0.1) continue;
-      if (m == 2) {
-        EXPECT_NE(statuses[m], StepStatus::Degraded) << beyond;
-      } else {
-        EXPECT_EQ(statuses[m], StepStatus::Degraded) << "method " << m << ", " << beyond;
-      }
+      EXPECT_NE(statuses[m], StepStatus::Ok) << "method " << m << ", " << beyond;
+      if (m == 2) EXPECT_NE(statuses[m], StepStatus::Degraded) << beyond;
     }
     // The stacked baselines keep the reachable hand on its target; EAC-IK's figures are printed.
     EXPECT_LT(znn, 1e-6) << beyond;
