@@ -8,7 +8,7 @@ eacik_add_example(model_info model_info.cpp)
 eacik_add_example(controller_loop controller_loop.cpp)
 
 # Reproduction of the paper's Sections 4-5 (docs/results.md), on shared code compiled once.
-add_library(eacik_repro STATIC common/reproduction.cpp)
+add_library(eacik_repro STATIC common/reproduction.cpp common/run_json.cpp)
 target_link_libraries(eacik_repro PUBLIC eacik_instances PRIVATE eacik_warnings)
 target_compile_definitions(eacik_repro PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}")
 foreach(program paper_simulation noise_sweep gamma_sweep circle_tracking square_transport)

@@ -1,6 +1,8 @@
 // Shared machinery of the reproduction programs (reproduction.hpp).
 #include "reproduction.hpp"
 
+#include "run_json.hpp"
+
 #include <eacik/eacik.hpp>
 
 #include <atomic>
@@ -478,7 +480,11 @@ int table_main(int argc, char** argv, const TableProgram& p) {
                 o.repeats, o.duration, o.threads);
     write_table(o.out, p.table_file, rows, true, p.drift);
     write_table(o.out, p.theta_table_file, rows, false, p.drift);
-    for (const auto& r : rows) write_series(o.out, r);
+    for (const auto& r : rows) {
+      write_series(o.out, r);
+      write_run_json(o.out, r.method, Robot::get().model, Robot::get().topo,
+                     std::string(EACIK_MODEL_DIR) + "/humanoid_upper_body_22dof.urdf");
+    }
     std::printf("wrote %s/%s, %s, series_<method>.csv\n", o.out.c_str(), p.table_file,
                 p.theta_table_file);
   } catch (const std::exception& e) {
