@@ -127,6 +127,14 @@ if(TARGET paper_simulation)
                      -DMIN_ROWS=${rows} ${extra} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
     set_tests_properties(repro_check_${i} PROPERTIES FIXTURES_REQUIRED repro_${fixture})
   endforeach()
+  # The 3D viewer's page of the Section 4 run in headless Chromium (docs/viewer.md); skipped where
+  # node, Chromium or the viewer's npm packages are missing.
+  add_test(NAME viewer_browser
+           COMMAND bash ${PROJECT_SOURCE_DIR}/viewer/test/run_browser_test.sh
+                   ${repro_dir}/paper_simulation/run_eac_recommended.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(viewer_browser PROPERTIES FIXTURES_REQUIRED repro_paper_simulation
+                                                 SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 
 # The controller loop example, 1 s back to back and, on Linux, 0.2 s paced at 1 kHz: it exits

@@ -17,8 +17,8 @@ const HANDS = ['left', 'right'];
 // Reference: a wide light line under the actual path's narrow dark one, so both stay visible
 // where they coincide (they do, to the tracking error).
 const PATH_STYLE = {
-  left: { ref: { color: 0x8fc1ff, width: 7 }, actual: { color: 0x0b4fb3, width: 2.5 } },
-  right: { ref: { color: 0xffb38a, width: 7 }, actual: { color: 0xb3340b, width: 2.5 } },
+  left: { ref: { color: 0x8fc1ff, width: 8 }, actual: { color: 0x0b4fb3, width: 3 } },
+  right: { ref: { color: 0xffb38a, width: 8 }, actual: { color: 0xb3340b, width: 3 } },
 };
 const PLOT_COLORS = ['#0b4fb3', '#b3340b', '#2a9d3f', '#8a3fb3', '#c28a00', '#444444', '#00898a'];
 
@@ -353,7 +353,10 @@ function main() {
       const points = run.hands[h] && run.hands[h][kind];
       if (!points) continue;
       const line = makeLine(points, PATH_STYLE[h][kind]);
+      // Drawn after the robot (depth-tested against it); the reference writes no depth, so the
+      // actual path, drawn last, lies on it even where it passes a little behind.
       line.renderOrder = kind === 'ref' ? 1 : 2;
+      if (kind === 'ref') line.material.depthWrite = false;
       base.add(line);
       paths[h][kind] = line;
     }
@@ -395,7 +398,7 @@ function main() {
   const radius = Math.max(0.1, box.getSize(new THREE.Vector3()).length() / 2);
   const camera = new THREE.PerspectiveCamera(35, 1, radius / 100, radius * 100);
   const direction = new THREE.Vector3(1.0, 0.42, -0.62).normalize();  // base frame (1, 0.62, 0.42)
-  camera.position.copy(centre).addScaledVector(direction, radius / Math.sin((35 / 2) * Math.PI / 180));
+  camera.position.copy(centre).addScaledVector(direction, (0.8 * radius) / Math.sin((35 / 2) * Math.PI / 180));
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(centre);
   controls.update();
