@@ -134,7 +134,7 @@ if(TARGET paper_simulation)
                    ${repro_dir}/paper_simulation/run_eac_recommended.json
                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
   set_tests_properties(viewer_browser PROPERTIES FIXTURES_REQUIRED repro_paper_simulation
-                                                 SKIP_RETURN_CODE 77 TIMEOUT 120)
+                                                 SKIP_RETURN_CODE 77 TIMEOUT 150)
 endif()
 
 # The controller loop example, 1 s back to back and, on Linux, 0.2 s paced at 1 kHz: it exits

@@ -201,7 +201,7 @@ class ErrorPlot {
     const pw = w / Math.max(1, this.panels.length);
     this.panels.forEach((panel, pi) => {
       const x0 = pi * pw + 58;
-      const x1 = (pi + 1) * pw - 12;
+      const x1 = (pi + 1) * pw - 24;
       const y0 = 22;
       const y1 = h - 26;
       let lo = Infinity;
@@ -288,8 +288,9 @@ function main() {
   const bundle = JSON.parse(document.getElementById('eacik-run').textContent);
   const run = bundle.run;
   const n = validate(run);
+  const title = bundle.title || 'run';
   document.getElementById('title').textContent =
-    `${bundle.title || 'run'}${run.method ? ' — ' + run.method : ''}`;
+    run.method && !title.includes(run.method) ? `${title} — ${run.method}` : title;
 
   const loader = new URDFLoader();
   loader.packages = (pkg) => 'package://' + pkg;  // file names stay as the URDF writes them

@@ -114,10 +114,13 @@ function check(ok, what) {
   if (ok) ++passes; else ++failures;
 }
 
+// Typically 15 s; a first start of Chromium on a loaded machine has taken 50 s.
+const begin = Date.now();
+const elapsed = () => `${((Date.now() - begin) / 1000).toFixed(1)} s`;
 const watchdog = setTimeout(() => {
-  console.log('FAIL the browser test took longer than 55 s');
+  console.log('FAIL the browser test took longer than 100 s');
   process.exit(1);
-}, 55000);
+}, 100000);
 
 fs.mkdirSync(outDir, { recursive: true });
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'eacik-viewer-chromium-'));
@@ -131,6 +134,7 @@ const browser = await puppeteer.launch({
     '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
   ],
 });
+console.log(`Chromium started after ${elapsed()}`);
 try {
   const page = await browser.newPage();
   await page.setViewport({ width: 1100, height: 760, deviceScaleFactor: 1 });
@@ -150,6 +154,7 @@ try {
   });
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.__viewer && window.__viewer.ready, { timeout: 20000 });
+  console.log(`page ready after ${elapsed()}`);
   const n = await page.evaluate(() => window.__viewer.frameCount);
   const bg = await page.evaluate(() => window.__viewer.background);
   const background = [1, 3, 5].map((i) => parseInt(bg.slice(i, i + 2), 16));
@@ -175,7 +180,7 @@ try {
           `frame ${f}: ${h} ${kind} at (${x.toFixed(0)}, ${y.toFixed(0)}) drawn (${c.hit}/${c.all} px off the background)`);
       }
       const err = await page.evaluate((hand) => window.__viewer.tipError(hand), h);
-      check(err < 1e-3, `frame ${f}: ${h} tip link of the posed URDF ${(err * 1e3).toFixed(3)} mm from the run's actual hand`);
+      check(err < 1e-3, `frame ${f}: ${h} tip link of the posed URDF ${(err * 1e6).toFixed(1)} um from the run's actual hand`);
       const [tx, ty] = hands[h].tip;
       const [ax, ay] = hands[h].actual;
       check(Math.hypot(tx - ax, ty - ay) < 2, `frame ${f}: ${h} tip on screen within 2 px of the actual hand`);
@@ -248,5 +253,5 @@ try {
   fs.rmSync(profile, { recursive: true, force: true });
   clearTimeout(watchdog);
 }
-console.log(`viewer_browser: ${passes} passed, ${failures} failed (screenshots in ${outDir})`);
+console.log(`viewer_browser: ${passes} passed, ${failures} failed in ${elapsed()} (screenshots in ${outDir})`);
 process.exit(failures ? 1 : 0);
