@@ -82,7 +82,7 @@ let esbuild;
 try {
   esbuild = await import('esbuild');
 } catch {
-  die(`the viewer's packages are not installed: run scripts/setup.sh --viewer (npm ci in ${here})`);
+  die(`the viewer's packages are not installed: run scripts/setup.sh (it runs npm ci in ${here})`);
 }
 const bundled = await esbuild.build({
   entryPoints: [path.join(here, 'src', 'main.js')],

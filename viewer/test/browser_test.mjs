@@ -18,6 +18,17 @@ if (!pagePath || !outDir) {
   console.error('usage: browser_test.mjs PAGE_HTML OUT_DIR');
   process.exit(2);
 }
+// About 10 s on an idle machine; a shared, loaded one has taken 60 s (most of it loading
+// puppeteer-core and starting Chromium). EACIK_VIEWER_TEST_LIMIT_MS overrides the limit.
+const begin = Date.now();
+const elapsed = () => `${((Date.now() - begin) / 1000).toFixed(1)} s`;
+const limitMs = Number(process.env.EACIK_VIEWER_TEST_LIMIT_MS || 100000);
+let browser = null;
+const watchdog = setTimeout(() => {
+  console.log(`FAIL the browser test took longer than ${limitMs / 1000} s`);
+  if (browser && browser.process()) browser.process().kill('SIGKILL');
+  process.exit(1);
+}, limitMs);
 const chromium = [process.env.CHROMIUM, '/usr/bin/chromium', '/usr/bin/chromium-browser']
   .find((p) => p && fs.existsSync(p));
 if (!chromium) {
@@ -28,7 +39,7 @@ let puppeteer;
 try {
   puppeteer = (await import('puppeteer-core')).default;
 } catch {
-  console.log('viewer_browser: skipped: puppeteer-core not installed (scripts/setup.sh --viewer)');
+  console.log('viewer_browser: skipped: puppeteer-core not installed (scripts/setup.sh)');
   process.exit(SKIP);
 }
 
@@ -114,17 +125,10 @@ function check(ok, what) {
   if (ok) ++passes; else ++failures;
 }
 
-// Typically 15 s; a first start of Chromium on a loaded machine has taken 50 s.
-const begin = Date.now();
-const elapsed = () => `${((Date.now() - begin) / 1000).toFixed(1)} s`;
-const watchdog = setTimeout(() => {
-  console.log('FAIL the browser test took longer than 100 s');
-  process.exit(1);
-}, 100000);
 
 fs.mkdirSync(outDir, { recursive: true });
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'eacik-viewer-chromium-'));
-const browser = await puppeteer.launch({
+browser = await puppeteer.launch({
   executablePath: chromium,
   headless: true,
   userDataDir: profile,
@@ -159,7 +163,7 @@ try {
   const bg = await page.evaluate(() => window.__viewer.background);
   const background = [1, 3, 5].map((i) => parseInt(bg.slice(i, i + 2), 16));
   const shot = async (name) => {
-    const png = Buffer.from(await page.screenshot({ type: 'png' }));
+    const png = Buffer.from(await page.screenshot({ type: 'png', optimizeForSpeed: true }));
     fs.writeFileSync(path.join(outDir, name), png);
     return decodePng(png);
   };
