@@ -88,6 +88,11 @@ function embeddedMeshLoader(meshes) {
     try {
       if (/\.stl$/i.test(path)) {
         const geometry = new STLLoader(manager).parse(bytes.buffer);
+        // Many STL files carry zero facet normals, which would draw the mesh black.
+        const normals = geometry.getAttribute('normal');
+        if (!normals || normals.count === 0 || normals.array.every((v) => v === 0)) {
+          geometry.computeVertexNormals();
+        }
         done(new THREE.Mesh(geometry, material || new THREE.MeshPhongMaterial()));
       } else if (/\.dae$/i.test(path)) {
         done(new ColladaLoader(manager).parse(new TextDecoder().decode(bytes), '').scene);
@@ -308,6 +313,7 @@ function main() {
     const j = robot.joints[name];
     if (!j) fail(`joint "${name}" of the run is not in the URDF`);
     if (j.jointType === 'fixed') fail(`joint "${name}" of the run is fixed in the URDF`);
+    j.ignoreLimits = true;  // show what the run commanded, even past a limit
     return j;
   });
   const base = run.base_link ? robot.links[run.base_link] : robot;
