@@ -77,6 +77,12 @@ void write_run_json(const std::string& dir, const std::string& method, const eac
 
   // Joint order: torso, left arm, right arm; the series' q1..q16 are the arms' commands.
   const std::vector<std::string> torso = topology.torso_names(model);
+  if (torso.size() != 3) {
+    throw std::runtime_error(
+        "write_run_json: the torso motion eacik::paper::torso has 3 joints, the "
+        "topology's torso " +
+        std::to_string(torso.size()));
+  }
   std::vector<std::string> names = torso;
   std::vector<int> arm_cols;
   int j = 1;
