@@ -24,9 +24,11 @@ const begin = Date.now();
 const elapsed = () => `${((Date.now() - begin) / 1000).toFixed(1)} s`;
 const limitMs = Number(process.env.EACIK_VIEWER_TEST_LIMIT_MS || 100000);
 let browser = null;
+let profile = null;
 const watchdog = setTimeout(() => {
   console.log(`FAIL the browser test took longer than ${limitMs / 1000} s`);
   if (browser && browser.process()) browser.process().kill('SIGKILL');
+  if (profile) fs.rmSync(profile, { recursive: true, force: true });
   process.exit(1);
 }, limitMs);
 const chromium = [process.env.CHROMIUM, '/usr/bin/chromium', '/usr/bin/chromium-browser']
@@ -127,7 +129,7 @@ function check(ok, what) {
 
 
 fs.mkdirSync(outDir, { recursive: true });
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'eacik-viewer-chromium-'));
+profile = fs.mkdtempSync(path.join(os.tmpdir(), 'eacik-viewer-chromium-'));
 browser = await puppeteer.launch({
   executablePath: chromium,
   headless: true,
