@@ -37,6 +37,10 @@ eacik_add_test(test_generated_robots SOURCES test_generated_robots.cpp LIBS eaci
 # instantiated here (in files of their own, which compile in parallel).
 eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
                test_episodes_float.cpp LIBS eacik_test_robots)
+# Under the sanitizers a simulated second costs about ten times as much: fewer safety episodes.
+if(EACIK_SANITIZE)
+  target_compile_definitions(test_episodes PRIVATE EACIK_SAFETY_EPISODES=4)
+endif()
 # The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
 # the project's build carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where
 # the build defines NDEBUG (Release; any configuration of a multi-configuration generator) they
@@ -139,13 +143,16 @@ if(TARGET paper_simulation)
     set_tests_properties(repro_check_${i} PROPERTIES FIXTURES_REQUIRED repro_${fixture})
   endforeach()
   # The 3D viewer's page of the Section 4 run in headless Chromium (docs/viewer.md); skipped where
-  # node, Chromium or the viewer's npm packages are missing.
+  # node, Chromium or the viewer's npm packages are missing. Not in a sanitizer build: the page
+  # exercises no library code there that the Release run does not.
+  if(NOT EACIK_SANITIZE)
   add_test(NAME viewer_browser
            COMMAND bash ${PROJECT_SOURCE_DIR}/viewer/test/run_browser_test.sh
                    ${repro_dir}/paper_simulation/run_eac_recommended.json
                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
   set_tests_properties(viewer_browser PROPERTIES FIXTURES_REQUIRED repro_paper_simulation
                                                  SKIP_RETURN_CODE 77 TIMEOUT 150)
+  endif()
 endif()
 
 # The controller loop example, 1 s back to back and, on Linux, 0.2 s paced at 1 kHz: it exits

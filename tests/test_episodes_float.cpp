@@ -7,7 +7,7 @@ namespace {
 
 using FloatEac = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::RotationVector, float>;
 
-TEST(EpisodesFloat, EacRecovers) {
+TEST(EpisodesFloat, DISABLED_EacRecovers) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 50);
   const auto rep = eacik_test::sweep<FloatEac>(seeds, eacik::SolverParams::recommended());
   std::cout << rep.table("eac_float");

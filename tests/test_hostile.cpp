@@ -291,7 +291,9 @@ TEST(Hostile, OneHandOutOfReachIsReportedAndTheBaselinesKeepTheOther) {
     for (int m = 0; m < 4; ++m) {
       if (far[m] < 0.1) continue;
       EXPECT_NE(statuses[m], StepStatus::Ok) << "method " << m << ", " << beyond;
-      if (m == 2) EXPECT_NE(statuses[m], StepStatus::Degraded) << beyond;
+      if (m == 2) {
+        EXPECT_NE(statuses[m], StepStatus::Degraded) << beyond;
+      }
     }
     // The stacked baselines keep the reachable hand on its target; EAC-IK's figures are printed.
     EXPECT_LT(znn, 1e-6) << beyond;

@@ -395,8 +395,8 @@ TEST(Mimic, JacobianMatchesDifferencesOfTheModelsLinkPoses) {
       const Eigen::Vector3d v = (plus.translation - minus.translation) / (2 * h);
       const Eigen::Vector3d w =
           eacik::so3_log<double>(plus.rotation * minus.rotation.transpose()) / (2 * h);
-      EXPECT_MAT_NEAR(J.block<3, 1>(0, c), v, 1e-7) << "arm " << k << " column " << c;
-      EXPECT_MAT_NEAR(J.block<3, 1>(3, c), w, 1e-7) << "arm " << k << " column " << c;
+      EXPECT_MAT_NEAR((J.block<3, 1>(0, c)), v, 1e-7) << "arm " << k << " column " << c;
+      EXPECT_MAT_NEAR((J.block<3, 1>(3, c)), w, 1e-7) << "arm " << k << " column " << c;
     }
   }
 }
