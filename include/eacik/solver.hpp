@@ -272,7 +272,6 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(
       nb_(kin_.nb()),
       n_(kin_.na(0) + kin_.na(1)),
       na_{kin_.na(0), kin_.na(1)},
-      secondary_(params.secondary, 0, 0, JointVector::Zero(0), JointVector::Zero(0), {}),
       law_(params, kin_.na(0), kin_.na(1)),
       integrator_(params.integration, kin_.na(0) + kin_.na(1)),
       substeps_(params.integration, Scalar(params.task.gain), Scalar(params.dt)) {

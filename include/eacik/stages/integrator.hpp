@@ -175,7 +175,7 @@ template <int NJ, typename Scalar>
 class EulerStep {
  public:
   using JointVector = Eigen::Matrix<Scalar, NJ, 1>;
-  explicit EulerStep(int n = 0) { start_.setZero(n); }
+  explicit EulerStep(int n) { start_.setZero(n); }
   void restart() {}  ///< a one-step method has no history
   /// One step of h [s] from theta at time offset tau [s]; `rate` holds f(theta) evaluated.
   template <typename Evaluate>
@@ -197,7 +197,7 @@ class PeceStep {
   static constexpr int kOrder = 5;
   static constexpr int kDen[kOrder] = {1, 2, 12, 24, 720};  ///< coefficient denominators
 
-  explicit PeceStep(int n = 0) {
+  explicit PeceStep(int n) {
     for (auto& f : history_) f.setZero(n);
     for (JointVector* v : {&predicted_, &corrected_, &rate_, &start_}) v->setZero(n);
   }

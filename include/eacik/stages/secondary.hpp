@@ -77,6 +77,7 @@ class SecondaryStage {
   using ArmJacobian = Eigen::Matrix<Scalar, 6, NA>;
   using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
 
+  SecondaryStage() = default;
   /// Limits of both arms (left first) [rad] or [m]; `continuous` lists the continuous joints.
   SecondaryStage(const SecondaryParams& params, int na1, int na2, const JointVector& lower,
                  const JointVector& upper, std::vector<int> continuous)
@@ -177,7 +178,7 @@ class SecondaryStage {
 
  private:
   SecondaryParams params_;
-  std::array<int, 2> na_;
+  std::array<int, 2> na_{{0, 0}};
   JointVector lower_, upper_, posture_, posture_weight_, z_;
   std::vector<int> continuous_;
 };
