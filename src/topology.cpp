@@ -104,8 +104,6 @@ void resolve_mimics(const Model& model, const std::array<std::vector<int>, 3>& c
       }
       const Joint& src = model.joints()[source];
       const std::string follows = " follows " + quoted(src.name) + via;
-      const std::string rule =
-          " = " + round_trip(m) + " * q[" + quoted(src.name) + "] + " + round_trip(offset);
       if (is_locked(index)) {
         if (is_locked(source)) {
           const double expected = m * topo.locked.at(source) + offset;
@@ -129,8 +127,9 @@ void resolve_mimics(const Model& model, const std::array<std::vector<int>, 3>& c
       } else if (is_locked(source)) {
         const double at = m * topo.locked.at(source) + offset;
         problems.push_back(who + follows + ", which is locked at " +
-                           round_trip(topo.locked.at(source)) + ": lock it too, at" + rule + " = " +
-                           round_trip(at));
+                           round_trip(topo.locked.at(source)) + ": lock it too, at " +
+                           round_trip(m) + " * " + round_trip(topo.locked.at(source)) + " + " +
+                           round_trip(offset) + " = " + round_trip(at));
       } else if (!is_free(source)) {
         problems.push_back(who + follows + ", which is not a free joint of the chains: lock " +
                            quoted(j.name) + ", or put " + quoted(src.name) + " on its chain");

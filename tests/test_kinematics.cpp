@@ -395,8 +395,10 @@ TEST(Mimic, JacobianMatchesDifferencesOfTheModelsLinkPoses) {
       const Eigen::Vector3d v = (plus.translation - minus.translation) / (2 * h);
       const Eigen::Vector3d w =
           eacik::so3_log<double>(plus.rotation * minus.rotation.transpose()) / (2 * h);
-      EXPECT_MAT_NEAR(J.block<3, 1>(0, c), v, 1e-7) << "arm " << k << " column " << c;
-      EXPECT_MAT_NEAR(J.block<3, 1>(3, c), w, 1e-7) << "arm " << k << " column " << c;
+      SCOPED_TRACE("arm " + std::to_string(k) + " column " + std::to_string(c));
+      const Eigen::Vector3d jv = J.block<3, 1>(0, c), jw = J.block<3, 1>(3, c);
+      EXPECT_MAT_NEAR(jv, v, 1e-7);
+      EXPECT_MAT_NEAR(jw, w, 1e-7);
     }
   }
 }

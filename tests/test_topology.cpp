@@ -194,13 +194,15 @@ TEST(Topology, OneMessageListsEveryOffendingMimicJoint) {
   o.locked_joints["l_locked_m"] = 0.0;
   expect_topology_error(
       m, "base_link", "l_tool", "r_tool", o,
-      {"6 mimic joints on the chains cannot follow their source", "'waist_m' on the torso chain",
-       "follows 'l_j1', a joint of the left arm chain", "'l_zero' on the left arm chain",
-       "multiplier 0", "lock it at 0.3",
-       "'l_of_locked' on the left arm chain follows 'l_j2', which is locked at 0.5",
-       "lock it too, at = -1 * q['l_j2'] + 0.25 = -0.25", "'l_locked_m'",
+      {"6 mimic joints on the chains cannot follow their source",
+       "'waist_m' on the torso chain from 'base_link' to 'chest'",
+       "follows 'l_j1', a joint of the left arm chain",
+       "'l_zero' on the left arm chain to 'l_tool'", "multiplier 0", "lock it at 0.3",
+       "'l_of_locked' on the left arm chain to 'l_tool' follows 'l_j2', which is locked at 0.5",
+       "lock it too, at -1 * 0.5 + 0.25 = -0.25", "'l_locked_m'",
        "is locked, but follows 'l_j1', which is free", "'l_other'", "the other arm",
-       "'r_off' on the right arm chain", "'neck', which is not a free joint of the chains"});
+       "'r_off' on the right arm chain to 'r_tool'",
+       "'neck', which is not a free joint of the chains"});
 }
 
 // A locked mimic joint needs its source locked too, at positions that agree.

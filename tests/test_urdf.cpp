@@ -303,11 +303,11 @@ TEST(Urdf, RejectsOriginsBeyondThePlacementBound) {
                         joint_at("slide", "prismatic", "b", "c", "xyz=\"0 0 0\"",
                                  "lower=\"-2000\" upper=\"1\"")),
                   {"link 'c' can be 11000 m", "prismatic travel", "1e4 m bound"});
-  // Non-finite xyz or rpy: refused by the joint.
+  // Non-finite (or overflowing) xyz or rpy: urdfdom refuses them, naming the joint.
   for (const std::string origin :
        {"xyz=\"nan 0 0\"", "xyz=\"0 inf 0\"", "rpy=\"0 nan 0\"", "xyz=\"1e309 0 0\""}) {
     expect_rejected(robot(kTwoLinks + joint_at("bad", "revolute", "a", "b", origin)),
-                    {"joint 'bad'", "non-finite origin"});
+                    {"origin element for joint [bad]"});
   }
   // Large but within the bound: loads, and the kinematics stay finite.
   const Model m = eacik::load_urdf_string(
