@@ -13,6 +13,29 @@ option(EACIK_BUILD_FUZZERS "Build the libFuzzer harness in fuzz/ (Clang only)" O
 set(EACIK_SANITIZE OFF CACHE STRING
     "Sanitizers for eacik's own targets, as for -fsanitize= (e.g. address,undefined); OFF for none")
 
+# The Python bindings (python/) need pybind11 and the headers of the interpreter they are built
+# for: /usr/bin/python3 when it exists (the system one, with Debian's NumPy), else the first found.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the bindings are built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+set(EACIK_PYTHON_DEFAULT OFF)
+# Off in sanitized builds: an instrumented extension does not load into an uninstrumented interpreter.
+if(pybind11_FOUND AND PROJECT_IS_TOP_LEVEL AND NOT EACIK_SANITIZE)
+  set(EACIK_PYTHON_DEFAULT ON)
+endif()
+option(EACIK_BUILD_PYTHON "Build the Python bindings (python/)" ${EACIK_PYTHON_DEFAULT})
+if(NOT pybind11_FOUND)
+  message(STATUS "eacik: Python bindings not built: pybind11 or the Python 3 headers not found "
+                 "(Debian: pybind11-dev python3-dev)")
+  if(EACIK_BUILD_PYTHON)
+    message(FATAL_ERROR "EACIK_BUILD_PYTHON is ON but pybind11 or the Python 3 headers are missing")
+  endif()
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -80,6 +103,9 @@ endif()
 if(EACIK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EACIK_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(EACIK_BUILD_BENCHMARKS)
   add_subdirectory(bench)

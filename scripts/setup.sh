@@ -3,13 +3,15 @@
 # Usage: scripts/setup.sh [extra packages...]   (scripts/memcheck.sh adds valgrind)
 set -euo pipefail
 
-# clang-14 and libclang-rt-14-dev (libFuzzer) are for the fuzzer that scripts/test.sh runs.
+# clang-14 and libclang-rt-14-dev (libFuzzer) are for the fuzzer that scripts/test.sh runs;
+# python3-dev, pybind11-dev, python3-numpy and python3-pytest for the Python bindings (python/).
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pytest
   clang-14 libclang-rt-14-dev
   "$@"
 )

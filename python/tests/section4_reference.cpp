@@ -1,0 +1,97 @@
+// The C++ side of the Python tests: steps every method (run-time sizes, through make_solver) along
+// the Section 4 path from the static solve at t = 0, and evaluates the kinematics at a few
+// configurations, writing every value with 17 significant digits (exact as read back).
+// Usage: eacik_python_reference <urdf> <out_dir> <steps>
+#include <eacik/eacik.hpp>
+#include <eacik/paper.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace {
+
+constexpr int Dyn = Eigen::Dynamic;
+
+void write(std::ofstream& f, const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) f << ',' << m(i, j);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: %s <urdf> <out_dir> <steps>\n", argv[0]);
+    return 2;
+  }
+  const eacik::Model model = eacik::load_urdf_file(argv[1]);
+  const eacik::DualArmTopology topo =
+      eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  const std::string dir = argv[2];
+  const long steps = std::atol(argv[3]);
+  const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+
+  const std::pair<const char*, eacik::Method> methods[] = {
+      {"eac", eacik::Method::EacIk}, {"znn", eacik::Method::Znn}, {"dls", eacik::Method::Dls}};
+  for (const auto& [config, params] :
+       {std::pair{"recommended", eacik::SolverParams::recommended()}, std::pair{"paper", eacik::SolverParams::paper()}}) {
+    for (const auto& [name, method] : methods) {
+      auto ik = eacik::make_solver<Dyn, Dyn>(method, model, topo, params);
+      ik->set_posture(posture);
+      Eigen::Vector3d qb, qbd;
+      eacik::paper::torso(0.0, qb, qbd);
+      Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
+      const auto start = ik->solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0)),
+                                          eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0)), q1, q2);
+      if (!start.converged) {
+        std::fprintf(stderr, "static solve: %s\n", start.message.c_str());
+        return 1;
+      }
+      ik->reset(q1, q2);
+      auto in = ik->make_input();
+      auto out = ik->make_output();
+      std::ofstream f(dir + "/steps_" + config + "_" + name + ".csv");
+      f.precision(17);
+      for (long i = 0; i < steps; ++i) {
+        const double t = i * params.dt;
+        eacik::paper::torso(t, qb, qbd);
+        in.torso_position = qb;
+        in.torso_velocity = qbd;
+        for (int k = 0; k < 2; ++k) {
+          in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+        }
+        const eacik::StepStatus status = ik->step(in, out);
+        // status, substeps, then command, command rate, IK state, eps
+        f << static_cast<int>(status) << ',' << out.diagnostics.substeps;
+        write(f, out.command_position);
+        write(f, out.command_velocity);
+        write(f, out.ik_position);
+        write(f, out.diagnostics.eps);
+        f << '\n';
+      }
+    }
+  }
+
+  // Kinematics at configurations q = posture + 0.1 * s * (1, -1, 1, ...), s = 0 .. 4.
+  const eacik::DynamicKinematics kin(model, topo);
+  auto left = kin.make_tip(0), right = kin.make_tip(1);
+  std::ofstream f(dir + "/kinematics.csv");
+  f.precision(17);
+  for (int s = 0; s < 5; ++s) {
+    Eigen::VectorXd q = posture, qb(3);
+    for (int j = 0; j < 16; ++j) q[j] += 0.1 * s * (j % 2 ? -1.0 : 1.0);
+    qb << 0.05 * s, -0.03 * s, 0.02 * s;
+    kin.compute(qb, q.head(8), q.tail(8), left, right);
+    f << s;
+    for (const auto* tip : {&left, &right}) {
+      write(f, tip->position);
+      write(f, tip->rotation);
+      write(f, tip->jacobian);
+    }
+    f << '\n';
+  }
+  return 0;
+}
