@@ -1,14 +1,19 @@
 // The C++ side of the Python tests: steps every method (run-time sizes, through make_solver) along
 // the Section 4 path from the static solve at t = 0, and evaluates the kinematics at a few
 // configurations, writing every value with 17 significant digits (exact as read back).
+// With --bench, times the C++ loop that Solver.run() wraps (python/bench_step.py).
 // Usage: eacik_python_reference <urdf> <out_dir> <steps>
+//        eacik_python_reference --bench <urdf> <steps> <repeats>
 #include <eacik/eacik.hpp>
 #include <eacik/paper.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -20,9 +25,48 @@ void write(std::ofstream& f, const Eigen::Ref<const Eigen::MatrixXd>& m) {
   }
 }
 
+// Median over `repeats` runs of the time per step [s] of EAC-IK (recommended) along the first
+// `steps` periods of the Section 4 path, references precomputed, from the static solve at t = 0.
+int bench(const char* urdf, long steps, int repeats) {
+  const eacik::Model model = eacik::load_urdf_file(urdf);
+  const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+  eacik::DynamicEacIk ik(model, topo);
+  const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+  ik.set_posture(posture);
+  std::vector<eacik::DynamicEacIk::Input> path(steps, ik.make_input());
+  for (long i = 0; i < steps; ++i) {
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(i * 1e-3, qb, qbd);
+    path[i].torso_position = qb;
+    path[i].torso_velocity = qbd;
+    for (int k = 0; k < 2; ++k) path[i].reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, i * 1e-3));
+  }
+  Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
+  ik.solve_static(path[0].torso_position, path[0].reference[0], path[0].reference[1], q1, q2);
+  auto in = ik.make_input();
+  auto out = ik.make_output();
+  std::vector<double> per_step;
+  for (int r = 0; r < repeats; ++r) {
+    ik.reset(q1, q2);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < steps; ++i) {
+      // As Solver.run(): the period's input copied into the solver's Input, then the step.
+      in.torso_position = path[i].torso_position;
+      in.torso_velocity = path[i].torso_velocity;
+      in.reference = path[i].reference;
+      ik.step(in, out);
+    }
+    per_step.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps);
+  }
+  std::sort(per_step.begin(), per_step.end());
+  std::printf("%.9e\n", per_step[per_step.size() / 2]);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--bench") return bench(argv[2], std::atol(argv[3]), std::atoi(argv[4]));
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s <urdf> <out_dir> <steps>\n", argv[0]);
     return 2;
