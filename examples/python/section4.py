@@ -8,8 +8,8 @@ import pathlib
 
 import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np
 
 import eacik
@@ -22,8 +22,7 @@ args = parser.parse_args()
 
 model = eacik.load_urdf(ROOT / "models" / "humanoid_upper_body_22dof.urdf")
 topo = eacik.make_dual_arm_topology(model, "base_link", "left_tool", "right_tool")
-kin = eacik.Kinematics(model, topo)
-dt = 1e-3
+kin, dt = eacik.Kinematics(model, topo), 1e-3
 t = np.arange(int(round(args.duration / dt))) * dt
 path = eacik.paper.section4_path(t)
 after = eacik.paper.section4_path(t + dt)  # step() at t commands t + dt: measure there
@@ -38,7 +37,7 @@ for label, (method, params) in methods.items():
     start = ik.solve_static(path["torso_position"][0], eacik.paper.section4(0, 0.0), eacik.paper.section4(1, 0.0),
                             posture[:8], posture[8:])
     ik.reset(start.q_left, start.q_right)
-    res = ik.run(**path)
+    res = ik.run(**path)  # the whole path in C++
     err = np.zeros((len(t), 2))  # position error of each hand at the command [m]
     for i in range(0, len(t), 10):
         q = res.command_position[i]
@@ -51,10 +50,10 @@ for label, (method, params) in methods.items():
     axes[1].semilogy(t[::10], err[::10, 1], label=label)
     axes[2].semilogy(t[::10], np.maximum(res.eps[::10, 2], 1e-16), label=label)
 for ax, name in zip(axes, ("left hand |p error| [m]", "right hand |p error| [m]", "eps3 (at the IK state) [w]")):
-    ax.set_ylabel(name)
+    ax.set(ylabel=name)
     ax.grid(True, which="both", alpha=0.3)
 axes[0].legend()
-axes[2].set_xlabel("t [s]")
+axes[2].set(xlabel="t [s]")
 fig.tight_layout()
 fig.savefig(args.out / "section4.png", dpi=120)
 print(f"wrote {args.out / 'section4.png'}")

@@ -50,7 +50,7 @@ inline Array as_real(py::handle obj, const char* what) {
                          std::string(py::str(a.dtype())));
   }
   Array out = Array::ensure(a);
-  if (!out) throw py::error_already_set();
+  if (!out) throw py::type_error(std::string(what) + ": cannot be read as float64");
   return out;
 }
 

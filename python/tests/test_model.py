@@ -57,8 +57,9 @@ def test_topology(model, topo):
     assert topo.tip_links == ["left_tool", "right_tool"] or tuple(topo.tip_links) == ("left_tool", "right_tool")
     names = topo.torso_names(model)
     assert len(names) == 3
+    last = model.joint(topo.arm_names(model, 0)[-1])
     locked = eacik.make_dual_arm_topology(model, "base_link", "left_tool", "right_tool",
-                                          locked_joints={topo.arm_names(model, 0)[-1]: 0.0})
+                                          locked_joints={last.name: 0.5 * (last.lower + last.upper)})
     assert locked.na(0) == 7 and locked.na(1) == 8
     with pytest.raises(IndexError):
         topo.na(2)

@@ -1,6 +1,7 @@
 """The solvers from Python: bit for bit with the C++ step, the forms of step(), run(), errors."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -193,8 +194,9 @@ def test_wrong_shapes_and_dtypes_raise(model, topo):
     with pytest.raises(ValueError, match=r"q_left: expected shape \(8,\)"):
         ik.reset(np.zeros(7), np.zeros(8))
     # An Input or Output of other sizes is refused by the step itself.
+    last = model.joint(topo.arm_names(model, 0)[-1])
     locked = eacik.make_dual_arm_topology(model, "base_link", "left_tool", "right_tool",
-                                          locked_joints={topo.arm_names(model, 0)[-1]: 0.0})
+                                          locked_joints={last.name: 0.5 * (last.lower + last.upper)})
     small = eacik.ZnnIk(model, locked)
     assert small.num_joints == 15
     assert ik.step(ik.make_input(), small.make_output()) == eacik.StepStatus.RejectedInput
@@ -256,7 +258,7 @@ def test_bad_parameters_raise_parameter_error(model, topo, field, value, message
     assert str(e.value).startswith(message)
     assert isinstance(e.value, ValueError)
     if not field.startswith(("eac", "dls")):
-        with pytest.raises(eacik.ParameterError, match=message.split(":")[0].replace(".", r"\.")):
+        with pytest.raises(eacik.ParameterError, match=re.escape(message.split(": ")[0])):
             p.validate()
 
 
