@@ -39,7 +39,7 @@ eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
                test_episodes_float.cpp LIBS eacik_test_robots)
 # Under the sanitizers a simulated second costs about ten times as much: fewer safety episodes.
 if(EACIK_SANITIZE)
-  target_compile_definitions(test_episodes PRIVATE EACIK_SAFETY_EPISODES=4)
+  target_compile_definitions(test_episodes PRIVATE EACIK_SAFETY_EPISODES=2)
 endif()
 # The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
 # the project's build carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where

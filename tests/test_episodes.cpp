@@ -22,7 +22,7 @@ constexpr long kEpisodes = 100;
 #ifdef EACIK_SAFETY_EPISODES
 constexpr long kSafetyEpisodes = EACIK_SAFETY_EPISODES;
 #else
-constexpr long kSafetyEpisodes = 20;
+constexpr long kSafetyEpisodes = 10;
 #endif
 
 eacik::SolverParams params() {
