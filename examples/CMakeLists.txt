@@ -15,3 +15,15 @@ foreach(program paper_simulation noise_sweep gamma_sweep circle_tracking square_
   eacik_add_example(${program} ${program}.cpp)
   target_link_libraries(${program} PRIVATE eacik_repro)
 endforeach()
+
+# Closed loop in MuJoCo (docs/results.md), only where MuJoCo (Debian's libmujoco-dev) is found.
+find_path(EACIK_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(EACIK_MUJOCO_LIBRARY mujoco)
+if(EACIK_MUJOCO_INCLUDE_DIR AND EACIK_MUJOCO_LIBRARY)
+  eacik_add_example(mujoco_closed_loop mujoco_closed_loop.cpp)
+  target_include_directories(mujoco_closed_loop SYSTEM PRIVATE ${EACIK_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(mujoco_closed_loop PRIVATE eacik_repro ${EACIK_MUJOCO_LIBRARY})
+else()
+  message(WARNING "MuJoCo not found: mujoco_closed_loop is not built and its test not registered "
+                  "(install libmujoco-dev, as scripts/setup.sh does)")
+endif()

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev liburdfdom-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
+  libmujoco-dev
   python3-matplotlib
   clang-14 libclang-rt-14-dev
   "$@"

@@ -137,3 +137,12 @@ if(TARGET controller_loop)
     add_test(NAME example_controller_loop_paced COMMAND controller_loop --paced 0.2)
   endif()
 endif()
+
+# The closed loop in MuJoCo, 1 s of every run: it exits non-zero when a simulation goes unstable,
+# a joint leaves its range by more than 0.01 rad, or a hand strays from the kinematic prediction
+# at its command by more than twice the servo lag plus the gravity sag (mujoco_closed_loop.cpp).
+if(TARGET mujoco_closed_loop)
+  add_test(NAME mujoco_closed_loop_short
+           COMMAND mujoco_closed_loop --duration 1 --out ${PROJECT_BINARY_DIR}/mujoco_test)
+  set_tests_properties(mujoco_closed_loop_short PROPERTIES TIMEOUT 120)
+endif()
