@@ -36,12 +36,11 @@ using ModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
 using DataPtr = std::unique_ptr<mjData, void (*)(mjData*)>;
 
 constexpr double kPeriod = 1e-3;       // control period [s]
-constexpr int kSubsteps = 2;           // MuJoCo steps per control period (0.5 ms each)
 constexpr double kBandwidth = 15.0;    // servo natural frequency [Hz]
 constexpr double kDampingRatio = 1.0;  // servo damping ratio [-] (critical)
 constexpr double kSettle = 0.5;        // hold at the start pose before t = 0 [s]
 constexpr double kBoxMass = 1.0;       // held box [kg]
-constexpr double kWeldTime = 0.002;    // weld constraint time constant [s] (MuJoCo's least)
+constexpr double kWeldTime = 0.002;    // weld constraint time constant [s]
 constexpr double kLimitMargin = 0.01;  // allowed excursion past a joint limit [rad]
 constexpr double kBoundFactor = 2.0;   // bound = factor * (lag + sag), for pose-dependent terms
 constexpr int kRecordEvery = 10;       // periods between recorded samples
@@ -163,7 +162,7 @@ struct Plant {
 /// collisions), a 0.5 ms step, one servo per joint and, with `held`, a free box welded to both
 /// tools. The URDF's kinematics and inertials are used as they are.
 Plant build_plant(const std::string& urdf_path, const std::vector<std::string>& joints, bool held,
-                  const std::filesystem::path& dir) {
+                  int substeps, const std::filesystem::path& dir) {
   const std::string urdf = read_text(urdf_path);
   std::string patched = urdf;
   insert_after_tag(patched, "<robot",
@@ -184,7 +183,7 @@ Plant build_plant(const std::string& urdf_path, const std::vector<std::string>& 
   char option[160];
   std::snprintf(option, sizeof option,
                 "<option timestep=\"%g\" jacobian=\"dense\"><flag contact=\"disable\"/></option>",
-                kPeriod / kSubsteps);
+                kPeriod / substeps);
   insert_after_tag(xml, "<compiler", option);
   insert_after_tag(xml, "<body name=\"left_tool\"", "<site name=\"left_tool\"/>");
   insert_after_tag(xml, "<body name=\"right_tool\"", "<site name=\"right_tool\"/>");
@@ -271,6 +270,28 @@ void tune_servos(Plant& p, std::vector<Servo>* copy_to) {
     s.kp = s.inertia * w * w;
     s.kv = 2 * kDampingRatio * s.inertia * w;
   }
+  {
+    const int nv = m->nv;
+    Eigen::MatrixXd Mf =
+        Eigen::Map<Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(M.data(), nv, nv);
+    Eigen::MatrixXd Kp = Eigen::MatrixXd::Zero(nv, nv), Kv = Kp;
+    for (const Servo& s : p.servos) {
+      Kp(s.dof, s.dof) = s.kp;
+      Kv(s.dof, s.dof) = s.kv;
+    }
+    Eigen::MatrixXd A = Mf.ldlt().solve(Kv);
+    Eigen::MatrixXd B = Mf.ldlt().solve(Kp);
+    // The servos are tuned joint by joint; coupled through M, their fastest mode is faster, and
+    // the explicit velocity feedback is stable only while h * max eig(M^-1 Kv) < 2.
+    const double stiff = A.eigenvalues().real().maxCoeff() * m->opt.timestep;
+    std::printf(
+        "servos: h max eig(M^-1 Kv) = %.3f (explicit step stable below 2), fastest "
+        "coupled mode %.2f x the bandwidth\n",
+        stiff, std::sqrt(B.eigenvalues().real().maxCoeff()) / w);
+    if (!(stiff < 2)) {
+      throw std::runtime_error("the servos are unstable at this MuJoCo step: raise --substeps");
+    }
+  }
   if (copy_to) {
     for (size_t i = 0; i < p.servos.size(); ++i) {
       (*copy_to)[i].inertia = p.servos[i].inertia;
@@ -301,6 +322,7 @@ struct Case {
   double snr = 55;      ///< reference noise [dB]; inf = none
   bool shaped = true;   ///< command theta_c, theta_c' (else the IK state theta, theta')
   double duration = 0;  ///< [s]
+  bool gravity_compensation = true;  ///< feed the links' gravity torque forward
   std::string label() const {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s_%s_%s_%s_snr%g", path->name, name(method),
@@ -463,6 +485,7 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
   }
 
   const auto& servos = proto.servos;
+  const int substeps = static_cast<int>(std::lround(kPeriod / m->opt.timestep));
   const int nact = static_cast<int>(servos.size());
   Eigen::Vector3d qb_c = qb, qbd_c = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 16, 1> q_c = q0, qd_c = Eigen::Matrix<double, 16, 1>::Zero();
@@ -470,16 +493,23 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
     for (int i = 0; i < nact; ++i) {
       const double pos = i < 3 ? qb_c[i] : i < 19 ? q_c[i - 3] : 0.0;
       const double vel = i < 3 ? qbd_c[i] : i < 19 ? qd_c[i - 3] : 0.0;
-      d->ctrl[servos[i].actuator] = servos[i].kp * pos + servos[i].kv * vel;
+      // With c.gravity_compensation, the gravity and velocity torques of the robot's own links
+      // at the last simulated state are fed forward (the box's weight is not).
+      const double ff = c.gravity_compensation ? d->qfrc_bias[servos[i].dof] : 0.0;
+      d->ctrl[servos[i].actuator] = servos[i].kp * pos + servos[i].kv * vel + ff;
     }
   };
   set_ctrl();
-  for (long i = 0; i < std::lround(kSettle / kPeriod) * kSubsteps; ++i) mj_step(m, d);
+  for (long i = 0; i < std::lround(kSettle / kPeriod) * substeps; ++i) {
+    set_ctrl();
+    mj_step(m, d);
+  }
 
   // Bound on the hands' deviation from the kinematic prediction at q_c: servo lag (the error of a
   // critically damped servo following a ramp at the hands' largest reference speed, 2 zeta / w,
   // an upper bound with the velocity feed-forward) plus the gravity sag at the start pose
-  // (sum over joints of the tool's lever |dp/dq_j| times tau_gravity_j / kp_j, box included).
+  // (sum over joints of the tool's lever |dp/dq_j| times tau_gravity_j / kp_j: the box's half
+  // weight and, without the gravity feed-forward, the links' weight).
   {
     double v_max = 0;
     for (long i = 0; i <= std::lround(c.duration / kPeriod); ++i) {
@@ -492,7 +522,8 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
       mj_jacSite(m, d, jacp.data(), nullptr, proto.site[k]);
       double s = 0;
       for (const Servo& sv : servos) {
-        double tau = d->qfrc_bias[sv.dof];  // gravity at rest (velocities are ~0 after settling)
+        // Gravity at rest (velocities are ~0 after settling), unless it is fed forward.
+        double tau = c.gravity_compensation ? 0.0 : d->qfrc_bias[sv.dof];
         if (c.held) tau += -0.5 * kBoxMass * m->opt.gravity[2] * jacp[2 * m->nv + sv.dof];
         const double lever =
             Eigen::Vector3d(jacp[sv.dof], jacp[m->nv + sv.dof], jacp[2 * m->nv + sv.dof]).norm();
@@ -530,12 +561,13 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
 
     bool at_limit = false;
     double period_rate_sq = 0, f_int = 0, t_int = 0;
-    for (int s = 0; s < kSubsteps; ++s) {
+    for (int s = 0; s < substeps; ++s) {
+      set_ctrl();
       mj_step(m, d);
       // actuator_force and the constraint forces are those of the step just taken.
       for (int a = 0; a < nact; ++a) {
         const double tau = d->actuator_force[servos[a].actuator];
-        const double rate = (tau - tau_prev[a]) / (kPeriod / kSubsteps);
+        const double rate = (tau - tau_prev[a]) / m->opt.timestep;
         tau_prev[a] = tau;
         tau_sq += tau * tau;
         rate_sq += rate * rate;
@@ -607,7 +639,7 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
       for (int a = 0; a < nact; ++a) {
         smp.tau_max = std::max(smp.tau_max, std::abs(d->actuator_force[servos[a].actuator]));
       }
-      smp.rate_rms = std::sqrt(period_rate_sq / (nact * kSubsteps));
+      smp.rate_rms = std::sqrt(period_rate_sq / (nact * substeps));
       smp.f_int = f_int;
       smp.t_int = t_int;
       r.samples.push_back(smp);
@@ -649,17 +681,18 @@ std::ofstream open_csv(const std::filesystem::path& file) {
 
 void write_table(const std::filesystem::path& file, const std::vector<Result>& rows) {
   std::ofstream f = open_csv(file);
-  f << "path,method,held,snr,shaper,e_pos_mean,e_pos_max,e_ang_mean,e_ang_max,q_err_mean,"
+  f << "path,method,held,snr,shaper,gravity_comp,e_pos_mean,e_pos_max,e_ang_mean,e_ang_max,q_err_"
+       "mean,"
        "q_err_max,tau_rms,tau_max,tau_max_joint,tau_rate_rms,saturation,f_int_mean,f_int_max,"
        "t_int_mean,t_int_max,dev_max,dev_bound,limit_excess,ik_not_ok,stable,passed\n";
   for (const Result& r : rows) {
     f << r.c.path->name << ',' << name(r.c.method) << ',' << r.c.held << ',' << r.c.snr << ','
-      << r.c.shaped << ',' << r.e_pos_mean << ',' << r.e_pos_max << ',' << r.e_ang_mean << ','
-      << r.e_ang_max << ',' << r.q_err_mean << ',' << r.q_err_max << ',' << r.tau_rms << ','
-      << r.tau_max << ',' << r.tau_max_joint << ',' << r.rate_rms << ',' << r.saturation << ','
-      << r.f_int_mean << ',' << r.f_int_max << ',' << r.t_int_mean << ',' << r.t_int_max << ','
-      << r.dev_max << ',' << r.bound << ',' << r.limit_excess << ',' << r.ik_not_ok << ','
-      << r.stable << ',' << r.passed() << '\n';
+      << r.c.shaped << ',' << r.c.gravity_compensation << ',' << r.e_pos_mean << ',' << r.e_pos_max
+      << ',' << r.e_ang_mean << ',' << r.e_ang_max << ',' << r.q_err_mean << ',' << r.q_err_max
+      << ',' << r.tau_rms << ',' << r.tau_max << ',' << r.tau_max_joint << ',' << r.rate_rms << ','
+      << r.saturation << ',' << r.f_int_mean << ',' << r.f_int_max << ',' << r.t_int_mean << ','
+      << r.t_int_max << ',' << r.dev_max << ',' << r.bound << ',' << r.limit_excess << ','
+      << r.ik_not_ok << ',' << r.stable << ',' << r.passed() << '\n';
   }
 }
 
@@ -693,6 +726,8 @@ struct Options {
   double snr = 55;
   unsigned seed = 1;
   int threads = 2;
+  int substeps = 10;  ///< MuJoCo steps per 1 ms control period
+  bool gravity_compensation = true;
   std::string out = "results/mujoco";
 };
 
@@ -707,6 +742,9 @@ const char* kUsage =
     "  --duration S   run every path S seconds (default: 40, 20, 10 as the reproductions)\n"
     "  --snr DB       reference noise [dB] of the noisy runs (default 55)\n"
     "  --seed N       noise seed (default 1; every method gets the same noise)\n"
+    "  --substeps N   MuJoCo steps per 1 ms control period (default 10)\n"
+    "  --gravity-compensation on|off\n"
+    "                 feed the links' gravity torque forward in the servos (default on)\n"
     "  --threads N    worker threads (default 2)\n"
     "  --out DIR      output directory (default results/mujoco)\n";
 
@@ -729,6 +767,12 @@ bool parse(int argc, char** argv, Options& o, int& code) {
         o.seed = static_cast<unsigned>(std::stoul(v));
       } else if (key == "--threads") {
         o.threads = std::stoi(v);
+      } else if (key == "--substeps") {
+        o.substeps = std::stoi(v);
+      } else if (key == "--gravity-compensation") {
+        if (v != "on" && v != "off")
+          throw std::invalid_argument("--gravity-compensation: on | off");
+        o.gravity_compensation = v == "on";
       } else if (key == "--out") {
         o.out = v;
       } else {
@@ -736,6 +780,7 @@ bool parse(int argc, char** argv, Options& o, int& code) {
       }
     }
     if (!(o.duration >= 0)) throw std::invalid_argument("--duration must be positive");
+    if (o.substeps < 1) throw std::invalid_argument("--substeps must be at least 1");
     if (o.threads < 1) throw std::invalid_argument("--threads must be at least 1");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n\n%s", e.what(), kUsage);
@@ -764,8 +809,8 @@ int main(int argc, char** argv) {
     }
     for (const char* j : {"neck_yaw", "neck_pitch", "neck_roll"}) joints.push_back(j);
     std::filesystem::create_directories(dir);
-    Plant free = build_plant(urdf, joints, false, dir);
-    Plant held = build_plant(urdf, joints, true, dir);
+    Plant free = build_plant(urdf, joints, false, o.substeps, dir);
+    Plant held = build_plant(urdf, joints, true, o.substeps, dir);
     std::filesystem::remove_all(dir);
     tune_servos(free, &held.servos);
     apply_gains(free);
@@ -775,18 +820,22 @@ int main(int argc, char** argv) {
     for (const Path& p : kPaths) {
       for (bool shaped : {true, false}) {
         for (Method m : kMethods) {
-          cases.push_back({&p, m, false, o.snr, shaped, o.duration > 0 ? o.duration : p.duration});
+          cases.push_back({&p, m, false, o.snr, shaped, o.duration > 0 ? o.duration : p.duration,
+                           o.gravity_compensation});
         }
       }
     }
     const Path& transport = kPaths[2];
     const double td = o.duration > 0 ? o.duration : transport.duration;
-    for (Method m : kMethods) cases.push_back({&transport, m, true, INFINITY, true, td});
-    for (Method m : kMethods) cases.push_back({&transport, m, true, o.snr, true, td});
-    for (Method m : kMethods) cases.push_back({&transport, m, true, o.snr, false, td});
+    for (Method m : kMethods)
+      cases.push_back({&transport, m, true, INFINITY, true, td, o.gravity_compensation});
+    for (Method m : kMethods)
+      cases.push_back({&transport, m, true, o.snr, true, td, o.gravity_compensation});
+    for (Method m : kMethods)
+      cases.push_back({&transport, m, true, o.snr, false, td, o.gravity_compensation});
 
     std::printf("mujoco_closed_loop: %zu runs, servos at %g Hz, zeta %g, MuJoCo step %g ms\n",
-                cases.size(), kBandwidth, kDampingRatio, 1e3 * kPeriod / kSubsteps);
+                cases.size(), kBandwidth, kDampingRatio, 1e3 * kPeriod / o.substeps);
     std::vector<Result> results(cases.size());
     std::vector<std::string> errors(cases.size());
     std::atomic<size_t> next{0};
