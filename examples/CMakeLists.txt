@@ -15,3 +15,19 @@ foreach(program paper_simulation noise_sweep gamma_sweep circle_tracking square_
   eacik_add_example(${program} ${program}.cpp)
   target_link_libraries(${program} PRIVATE eacik_repro)
 endforeach()
+
+# Closed loop in MuJoCo (Debian's libmujoco-dev): the commands driving a simulated robot with
+# servos and a held box. Off by default: its runs and their figures are not validated yet.
+option(EACIK_BUILD_MUJOCO "Build examples/mujoco_closed_loop (needs libmujoco-dev; not validated yet)" OFF)
+if(EACIK_BUILD_MUJOCO)
+  find_path(EACIK_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(EACIK_MUJOCO_LIBRARY mujoco)
+endif()
+if(EACIK_BUILD_MUJOCO AND EACIK_MUJOCO_INCLUDE_DIR AND EACIK_MUJOCO_LIBRARY)
+  eacik_add_example(mujoco_closed_loop mujoco_closed_loop.cpp)
+  target_include_directories(mujoco_closed_loop SYSTEM PRIVATE ${EACIK_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(mujoco_closed_loop PRIVATE eacik_repro ${EACIK_MUJOCO_LIBRARY})
+elseif(EACIK_BUILD_MUJOCO)
+  message(WARNING "MuJoCo not found: mujoco_closed_loop is not built and its test not registered "
+                  "(install libmujoco-dev)")
+endif()
