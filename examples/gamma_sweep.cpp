@@ -1,4 +1,5 @@
-// Fig. 6b of the paper (docs/method.md §10): the Section 4 run at SNR 15 dB with five values of gamma.
+// Fig. 6b of the paper (docs/method.md §10): the Section 4 run at SNR 15 dB with five values of
+// gamma.
 #include "common/reproduction.hpp"
 
 int main(int argc, char** argv) {

@@ -1,5 +1,5 @@
-// The paper's Section 4 simulation (docs/method.md §10): the 22-DOF robot, 40 s at 1 kHz, SNR 55 dB on
-// the pose references, four methods side by side; Table 1 and the time series of Figs. 4-5.
+// The paper's Section 4 simulation (docs/method.md §10): the 22-DOF robot, 40 s at 1 kHz, SNR 55 dB
+// on the pose references, four methods side by side; Table 1 and the time series of Figs. 4-5.
 #include "common/reproduction.hpp"
 
 int main(int argc, char** argv) {

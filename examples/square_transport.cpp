@@ -1,12 +1,13 @@
-// The paper's Section 5 transport (docs/method.md §10), in simulation: both hands go round one 0.12 m
-// square together with fixed orientation; the drift of the hands' relative pose is what matters.
+// The paper's Section 5 transport (docs/method.md §10), in simulation: both hands go round one 0.12
+// m square together with fixed orientation; the drift of the hands' relative pose is what matters.
 #include "common/reproduction.hpp"
 
 int main(int argc, char** argv) {
   repro::TableProgram p;
   p.name = "square_transport";
   p.description =
-      "Section 5 transport (docs/method.md §10), simulated: grasp points (0.35, +-0.65, 0.4), one 0.12 "
+      "Section 5 transport (docs/method.md §10), simulated: grasp points (0.35, +-0.65, 0.4), one "
+      "0.12 "
       "m\n"
       "square in the y-z plane (2.5 s per side), Section 4 torso and noise. Writes table.csv\n"
       "(theta_c) and table_theta.csv with the relative-pose drift columns rel_p_max, rel_p_mean\n"

@@ -502,7 +502,8 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
   expect_invalid(with([](auto& p) { p.shaper.damping = -2; }), "shaper.damping = -2");
   expect_invalid(with([](auto& p) { p.shaper.frequency = 0; }), "shaper.frequency = 0");
   expect_invalid(with([](auto& p) { p.task.position_weight = 0; }), "position_weight = 0");
-  expect_invalid(with([](auto& p) { p.task.orientation_weight = -0.5; }), "orientation_weight = -0.5");
+  expect_invalid(with([](auto& p) { p.task.orientation_weight = -0.5; }),
+                 "orientation_weight = -0.5");
   expect_invalid(with([](auto& p) { p.dt = 0; }), "dt = 0");
   expect_invalid(with([](auto& p) { p.dt = -1e-3; }), "dt = -0.001");
   expect_invalid(with([](auto& p) { p.dt = 10; }), "dt = 10");
@@ -511,7 +512,8 @@ TEST(Params, ValidateNamesTheBadFieldAndValue) {
                  "dt = 1.0000000000000002: must be at most 1 s");
   expect_invalid(with([](auto& p) { p.task.gamma = std::nan(""); }), "gamma = nan");
   expect_invalid(with([](auto& p) { p.integration.substeps = 0; }), "substeps = 0");
-  expect_invalid(with([](auto& p) { p.integration.max_substeps = 8; }), "integration.max_substeps = 8");
+  expect_invalid(with([](auto& p) { p.integration.max_substeps = 8; }),
+                 "integration.max_substeps = 8");
   expect_invalid(with([](auto& p) { p.limits.max_joint_speed = 0; }), "max_joint_speed = 0");
   expect_invalid(with([](auto& p) { p.input_limit = -1; }), "input_limit = -1");
   expect_invalid(with([](auto& p) { p.input_limit = std::nan(""); }), "input_limit = nan");

@@ -31,7 +31,8 @@ Margins measure(RefFn reference, double duration) {
   p.znn.block_diagonal = p.dls.block_diagonal = true;  // a per-arm tracker: the torso is given
   p.dls.mode = eacik::DampingMode::Constant;
   p.dls.damping = 1e-3;
-  p.secondary.posture_gain = 2.0;  // x (pi/range)^2: the range-weighted criterion of models/README.md
+  p.secondary.posture_gain =
+      2.0;  // x (pi/range)^2: the range-weighted criterion of models/README.md
   Dls ik(robot.model, robot.topo, p);
   ik.set_posture(eacik::paper::comfort_posture());
   using TV = Dls::TorsoVector;

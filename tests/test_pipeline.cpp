@@ -36,7 +36,8 @@ struct ResolvedRateLaw {
       Eigen::Matrix<Scalar, 12, 1> rhs;
       rhs.template head<6>() = (*t.motion)[0] + t.gain * t.task->e1;
       rhs.template tail<6>() = (*t.motion)[1] + t.gain * t.task->e2;
-      r.damping = ls_.solve(t, rhs, u, [](const auto&, int) { return Scalar(1e-4); }, rate);
+      r.damping = ls_.solve(
+          t, rhs, u, [](const auto&, int) { return Scalar(1e-4); }, rate);
     }
     void task_part(const Terms& t, JointVector& task) const { ls_.task_part(t, task); }
 
@@ -94,7 +95,8 @@ double hold_start_and_converge(Solver& ik, double seconds) {
   EXPECT_TRUE(res.converged) << res.message;
   for (int i = 0; i < q1.size(); ++i) {
     q1[i] = std::clamp(q1[i] + 0.1, ik.lower_limit()[i], ik.upper_limit()[i]);
-    q2[i] = std::clamp(q2[i] - 0.1, ik.lower_limit()[q1.size() + i], ik.upper_limit()[q1.size() + i]);
+    q2[i] =
+        std::clamp(q2[i] - 0.1, ik.lower_limit()[q1.size() + i], ik.upper_limit()[q1.size() + i]);
   }
   ik.reset(q1, q2);
   const int n = int(seconds / ik.params().dt);
@@ -136,7 +138,8 @@ TEST(Pipeline, MethodsSwitchAtRunTimeBehindOneInterface) {
   static_assert(std::is_same_v<eacik::EacIk<3, 8>::Output, eacik::DlsIk<3, 8>::Output>);
   std::vector<std::unique_ptr<Solver>> solvers;
   for (eacik::Method m : {eacik::Method::EacIk, eacik::Method::Znn, eacik::Method::Dls}) {
-    solvers.push_back(eacik::make_solver<Eigen::Dynamic, Eigen::Dynamic>(m, robot.model, robot.topo));
+    solvers.push_back(
+        eacik::make_solver<Eigen::Dynamic, Eigen::Dynamic>(m, robot.model, robot.topo));
   }
   EXPECT_STREQ(solvers[0]->method(), "eac");
   EXPECT_STREQ(solvers[1]->method(), "znn");
@@ -182,7 +185,8 @@ TEST(LimitAwareSolve, HeldJointsLeaveTheSolveAndTheRestReachTheTask) {
   Eigen::Vector4d lo = -vmax, hi = vmax, rate;
   hi[0] = 0.2;  // a joint near its position limit
   const auto rep = sns.solve(lo, hi, t, rate);
-  EXPECT_TRUE((rate.array() <= hi.array() + 1e-15).all() && (rate.array() >= lo.array() - 1e-15).all())
+  EXPECT_TRUE((rate.array() <= hi.array() + 1e-15).all() &&
+              (rate.array() >= lo.array() - 1e-15).all())
       << rate.transpose();
   EXPECT_GE(rep.saturated, 1);
   EXPECT_EQ(rate[0], 0.2);  // held at the bound it crossed
@@ -225,7 +229,8 @@ TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndTheReducedLawStillHolds) {
     in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
   }
   eacik::PaperEacIk::ArmVector q1 = ik.position().head<8>(), q2 = ik.position().tail<8>();
-  ASSERT_TRUE(ik.solve_static(in.torso_position, in.reference[0], in.reference[1], q1, q2).converged);
+  ASSERT_TRUE(
+      ik.solve_static(in.torso_position, in.reference[0], in.reference[1], q1, q2).converged);
   // Put the left elbow-like joint with the largest effect at its upper limit, the target where
   // the solution would need it further.
   int j = -1;

@@ -105,12 +105,14 @@ void reduced_pair(const S& ik, const typename S::ArmVector& q1, const typename S
   const Eigen::Vector3d eps(
       eacik::weighted_norm<double>(E[0], p.task.position_weight, p.task.orientation_weight),
       eacik::weighted_norm<double>(E[1], p.task.position_weight, p.task.orientation_weight),
-      eacik::weighted_norm<double>(Vector6d(E[0] - E[1]), p.task.position_weight, p.task.orientation_weight));
+      eacik::weighted_norm<double>(Vector6d(E[0] - E[1]), p.task.position_weight,
+                                   p.task.orientation_weight));
   const Eigen::Vector3d lambda = eacik::softmax_weights<double>(eps, p.task.gamma);
   V = eacik::cost_vector<double>(lambda, eps);
   const Eigen::Matrix3d C = eacik::cost_gradient<double>(lambda, eps, p.task.gamma);
   const auto n = [&](const Vector6d& e, double ep) {
-    return eacik::normalized_gradient<double>(e, ep, p.task.position_weight, p.task.orientation_weight);
+    return eacik::normalized_gradient<double>(e, ep, p.task.position_weight,
+                                              p.task.orientation_weight);
   };
   eacik::reduced_system<double>(C, n(E[0], eps[0]), n(E[1], eps[1]),
                                 n(Vector6d(E[0] - E[1]), eps[2]), J[0].rightCols<8>(),
@@ -447,9 +449,9 @@ TYPED_TEST(Solver, LimitsHoldUnderHeavyNoise) {
     EXPECT_LE(m.max_speed_ratio, 1.0 + 1e-12);
     EXPECT_LE(m.max_position_violation, 0.0);
     std::cout << std::scientific << std::setprecision(2) << "[ figures  ] SNR 15 dB, "
-              << (p.secondary.feedforward ? "recommended" : "paper") << ": mean e1p " << m.e1p << " m, e1a "
-              << m.e1a << " rad, eps3 " << m.eps3 << ", max |thd|/limit " << m.max_speed_ratio
-              << "\n"
+              << (p.secondary.feedforward ? "recommended" : "paper") << ": mean e1p " << m.e1p
+              << " m, e1a " << m.e1a << " rad, eps3 " << m.eps3 << ", max |thd|/limit "
+              << m.max_speed_ratio << "\n"
               << std::defaultfloat;
   }
 }

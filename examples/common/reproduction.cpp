@@ -507,7 +507,7 @@ int sweep_main(int argc, char** argv, const SweepProgram& p) {
   const std::string usage =
       std::string("usage: ") + p.name + " [options]\n" + p.description + options_help(o);
   int code = 0;
-  std::set<std::string> allowed{"--duration",    "--seed",    "--gain", "--integrator",
+  std::set<std::string> allowed{"--duration",    "--seed",   "--gain",    "--integrator",
                                 "--eac-inverse", "--limits", "--threads", "--out"};
   allowed.insert(std::string(p.param) == "snr" ? "--gamma" : "--snr");
   if (!parse_options(argc, argv, allowed,

@@ -1,6 +1,6 @@
 // Shared machinery of the reproduction programs (docs/results.md): the paper's robot, the four
-// methods, one run along a reference path with the errors measured as docs/method.md §10 says, option
-// parsing, parallel cases and CSV output (reproduction.cpp). For the example programs only.
+// methods, one run along a reference path with the errors measured as docs/method.md §10 says,
+// option parsing, parallel cases and CSV output (reproduction.cpp). For the example programs only.
 #pragma once
 
 #include <eacik/paper.hpp>
@@ -26,9 +26,9 @@ struct Options {
   std::string integrator;   ///< "" = each method's own, else euler | abm for all
   std::string eac_inverse;  ///< "" = each method's own, else min_norm | task_weighted for EAC-IK
   std::string limits = "in_solve";  ///< in_solve (the limit-aware solve) | after (clamped after)
-  int repeats = 3;          ///< runs per method for the step time
-  int threads = 2;          ///< worker threads
-  std::string out;          ///< output directory
+  int repeats = 3;                  ///< runs per method for the step time
+  int threads = 2;                  ///< worker threads
+  std::string out;                  ///< output directory
 };
 
 /// A program that runs methods along one path and writes a Table-1-style table.

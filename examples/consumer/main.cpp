@@ -25,15 +25,18 @@ int main() {
     in.reference[k].position = tip.position;
     in.reference[k].rotation = tip.rotation;
   }
-  ik.reset(Eigen::VectorXd::Zero(8).cwiseMax(ik.lower_limit().head(8)).cwiseMin(ik.upper_limit().head(8)),
-           Eigen::VectorXd::Zero(8).cwiseMax(ik.lower_limit().tail(8)).cwiseMin(ik.upper_limit().tail(8)));
+  ik.reset(Eigen::VectorXd::Zero(8)
+               .cwiseMax(ik.lower_limit().head(8))
+               .cwiseMin(ik.upper_limit().head(8)),
+           Eigen::VectorXd::Zero(8)
+               .cwiseMax(ik.lower_limit().tail(8))
+               .cwiseMin(ik.upper_limit().tail(8)));
   for (int i = 0; i < 100; ++i) {
     if (ik.step(in, out) == eacik::StepStatus::RejectedInput) return 1;
   }
   std::cout << "after 100 periods: max eps " << out.diagnostics.eps.maxCoeff() << " ("
             << eacik::to_string(out.status) << ")\n";
-  return left.position.allFinite() && right.position.allFinite() &&
-                 out.command_position.allFinite()
+  return left.position.allFinite() && right.position.allFinite() && out.command_position.allFinite()
              ? 0
              : 1;
 }

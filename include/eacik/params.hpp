@@ -42,9 +42,8 @@ struct ShaperParams {
     // rounding by far (1000 rounding units), else the command freezes. Slowest pole of eq. 31:
     // w (xi - sqrt(xi^2 - 1)) when overdamped (written without the cancellation), xi w otherwise.
     const double resolution = 1e3 * double(std::numeric_limits<Scalar>::epsilon());
-    const double slow = damping >= 1.0
-                            ? frequency / (damping + std::sqrt(damping * damping - 1.0))
-                            : damping * frequency;
+    const double slow = damping >= 1.0 ? frequency / (damping + std::sqrt(damping * damping - 1.0))
+                                       : damping * frequency;
     if (!(slow * dt >= resolution)) {
       std::ostringstream why = detail::message_stream(4);
       why << "with shaper.frequency = " << frequency << " and shaper.damping = " << damping
@@ -96,9 +95,9 @@ struct SolverParams {
     return p;
   }
 
-  /// Throws ParameterError naming the first bad field of the stages every method has ("SolverParams::
-  /// task.gamma = -1: must be positive and finite"); the law's own are checked by the law.
-  /// Scalar: the solver's scalar type, in which every value must stay finite.
+  /// Throws ParameterError naming the first bad field of the stages every method has
+  /// ("SolverParams:: task.gamma = -1: must be positive and finite"); the law's own are checked by
+  /// the law. Scalar: the solver's scalar type, in which every value must stay finite.
   template <typename Scalar = double>
   void validate() const {
     detail::require_positive<Scalar>("dt", dt);

@@ -29,15 +29,15 @@ template <int NB, int NA, typename Scalar = double>
 class DualArmSolver {
  public:
   using Kinematics = DualArmKinematics<NB, NA, Scalar>;
-  static constexpr int kJoints = add_sizes(NA, NA);  ///< both arms' joints, left then right
+  static constexpr int kJoints = add_sizes(NA, NA);       ///< both arms' joints, left then right
   using TorsoVector = typename Kinematics::TorsoVector;   ///< [rad] or [m]
   using ArmVector = typename Kinematics::ArmVector;       ///< one arm [rad] or [m]
   using JointVector = Eigen::Matrix<Scalar, kJoints, 1>;  ///< both arms [rad] or [m]
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Reference = PoseReference<Scalar>;
-  using Input = StepInput<NB, kJoints, Scalar>;    ///< see StepInput
-  using Output = StepOutput<kJoints, Scalar>;      ///< see StepOutput
-  using Diagnostics = StepDiagnostics<Scalar>;     ///< see StepDiagnostics
+  using Input = StepInput<NB, kJoints, Scalar>;  ///< see StepInput
+  using Output = StepOutput<kJoints, Scalar>;    ///< see StepOutput
+  using Diagnostics = StepDiagnostics<Scalar>;   ///< see StepDiagnostics
 
   virtual ~DualArmSolver() = default;
 
@@ -86,6 +86,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   using Base = DualArmSolver<NB, NA, Scalar>;
 
  public:
+  using Base::kJoints;
   using typename Base::ArmVector;
   using typename Base::Diagnostics;
   using typename Base::Input;
@@ -95,7 +96,6 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   using typename Base::Reference;
   using typename Base::TorsoVector;
   using typename Base::Vector3;
-  using Base::kJoints;
   using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 
@@ -246,7 +246,8 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
     terms.free = free;
     const JointVector* user = in.use_secondary ? &in.secondary : nullptr;
     if (ik.secondary_.needs_inverses(user != nullptr) || ik.law_.needs_inverses()) {
-      const Scalar lambda2 = Scalar(ik.params_.secondary.arm_damping * ik.params_.secondary.arm_damping);
+      const Scalar lambda2 =
+          Scalar(ik.params_.secondary.arm_damping * ik.params_.secondary.arm_damping);
       for (int k = 0; k < 2; ++k) ik.inverses_.factor(k, *terms.free_jacobian[k], lambda2);
     }
     ik.secondary_.compute(theta, terms.jacobian, terms.free_jacobian, ik.a_, user, free, fixed,
@@ -264,8 +265,9 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(
-    const Model& model, const DualArmTopology& topology, const SolverParams& params)
+DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model& model,
+                                                                    const DualArmTopology& topology,
+                                                                    const SolverParams& params)
     : kin_(model, topology),
       params_((params.template validate<Scalar>(), params)),
       shaper_(Scalar(params.shaper.damping), Scalar(params.shaper.frequency), Scalar(params.dt)),
@@ -299,7 +301,7 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(
     }
   }
   secondary_ = SecondaryStage<NA, Scalar>(params_.secondary, na_[0], na_[1], lower, upper,
-                                           std::move(continuous));
+                                          std::move(continuous));
   for (int a = 0; a < 2; ++a) {
     tip_[a] = kin_.make_tip(a);
     J_[a] = tip_[a].jacobian;
@@ -360,8 +362,8 @@ template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
 void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::set_posture(
     const JointVector& posture) {
   if (posture.size() != n_) {
-    throw ParameterError("set_posture: expected " + std::to_string(n_) +
-                         " joint positions, got " + std::to_string(posture.size()));
+    throw ParameterError("set_posture: expected " + std::to_string(n_) + " joint positions, got " +
+                         std::to_string(posture.size()));
   }
   require_within_limits(posture, "set_posture", "target");
   secondary_.set_posture(posture);
@@ -406,8 +408,7 @@ InputFault DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::check_input
       return f;
     }
   }
-  if (in.use_secondary &&
-      (in.secondary.size() != n_ || !detail::bounded(in.secondary, limit))) {
+  if (in.use_secondary && (in.secondary.size() != n_ || !detail::bounded(in.secondary, limit))) {
     return InputFault::Secondary;
   }
   return InputFault::None;
@@ -489,9 +490,11 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::prepare(const Joi
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(
-    const JointVector& theta, Scalar h, Scalar k, const Input& in, bool diagnose,
-    JointVector& rate, StepFlags& flags) {
+void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(const JointVector& theta,
+                                                                     Scalar h, Scalar k,
+                                                                     const Input& in, bool diagnose,
+                                                                     JointVector& rate,
+                                                                     StepFlags& flags) {
   Evaluation e{*this, theta, in, Terms{}};
   e.terms.task = &task_;
   e.terms.jacobian = {&J1_[0], &J1_[1]};
@@ -522,9 +525,11 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::evaluate(
-    const JointVector& theta, Scalar tau, Scalar h, Scalar k, const Input& in, JointVector& rate,
-    StepFlags& flags) {
+void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::evaluate(const JointVector& theta,
+                                                                        Scalar tau, Scalar h,
+                                                                        Scalar k, const Input& in,
+                                                                        JointVector& rate,
+                                                                        StepFlags& flags) {
   prepare(theta, tau, in, flags);
   solve(theta, h, k, in, false, rate, flags);
 }
@@ -548,9 +553,9 @@ SubstepSignals<Scalar> DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>:
                        (k == 0 ? u_.head(na_[0]) : u_.tail(na_[1]));
         Vector6 motion;
         motion.noalias() = J1_[k] * c;
-        s.near_rank_loss = s.near_rank_loss ||
-                           dt * weighted_norm<Scalar>(motion, mp, ma) >
-                               Scalar(params_.integration.substep_singular_step) * eps_max;
+        s.near_rank_loss =
+            s.near_rank_loss || dt * weighted_norm<Scalar>(motion, mp, ma) >
+                                    Scalar(params_.integration.substep_singular_step) * eps_max;
       }
     }
     // References at rest relative to the error: no hand asked to move further in one period

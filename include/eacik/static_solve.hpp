@@ -22,10 +22,10 @@ namespace eacik {
 
 /// Outcome of solve_static().
 struct StaticSolveResult {
-  bool converged = false;             ///< both arms within tolerance
-  int iterations = 0;                 ///< iterations used
+  bool converged = false;               ///< both arms within tolerance
+  int iterations = 0;                   ///< iterations used
   std::array<double, 2> error{{0, 0}};  ///< final weighted error norm per arm [w]
-  std::string message;                ///< why it failed (empty when converged)
+  std::string message;                  ///< why it failed (empty when converged)
 };
 
 /// Options of solve_static().
@@ -54,8 +54,9 @@ namespace detail {
 // leaves the least-squares solve, held at the bound it crosses, and the others solve again (at
 // most one pass per joint); then the whole step is scaled to max_step.
 template <typename J, typename Vec>
-void limited_newton_step(const Eigen::MatrixBase<J>& J1, const Eigen::Matrix<typename Vec::Scalar, 6, 1>& E,
-                         const Vec& lo, const Vec& hi, typename Vec::Scalar damping2,
+void limited_newton_step(const Eigen::MatrixBase<J>& J1,
+                         const Eigen::Matrix<typename Vec::Scalar, 6, 1>& E, const Vec& lo,
+                         const Vec& hi, typename Vec::Scalar damping2,
                          typename Vec::Scalar max_step, Vec& dq) {
   using Scalar = typename Vec::Scalar;
   using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
@@ -155,7 +156,8 @@ StaticSolveResult solve_static(
     }
   }
   auto tl = kin.make_tip(0), tr = kin.make_tip(1);
-  const Scalar mp = Scalar(params.task.position_weight), ma = Scalar(params.task.orientation_weight);
+  const Scalar mp = Scalar(params.task.position_weight),
+               ma = Scalar(params.task.orientation_weight);
   const std::array<ArmVector*, 2> q{{&q_left, &q_right}};
   for (int k = 0; k < 2; ++k) *q[k] = q[k]->cwiseMax(kin.arm_lower(k)).cwiseMin(kin.arm_upper(k));
   ArmVector dq, lo, hi;
@@ -210,8 +212,8 @@ StaticSolveResult solve_static(
   // shoulders where the poses may not be reachable.
   for (int i = 0; i < nb; ++i) {
     if (qb[i] < kin.torso_lower()[i] || qb[i] > kin.torso_upper()[i]) {
-      why += "; note: torso joint '" + kin.torso_names()[static_cast<std::size_t>(i)] +
-             "' is at " + detail::round_trip(qb[i]) + ", outside its limits [" +
+      why += "; note: torso joint '" + kin.torso_names()[static_cast<std::size_t>(i)] + "' is at " +
+             detail::round_trip(qb[i]) + ", outside its limits [" +
              detail::round_trip(kin.torso_lower()[i]) + ", " +
              detail::round_trip(kin.torso_upper()[i]) + "]";
       break;

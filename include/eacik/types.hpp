@@ -133,7 +133,6 @@ struct PoseReference {
   }
 };
 
-
 /// The InputFault of reference k's field, in the order position, rotation, linear velocity,
 /// angular velocity.
 inline InputFault reference_fault(int k, int field) {
@@ -208,11 +207,11 @@ struct StepDiagnostics {
   /// the task-weighted inverse), J1k J1k^T (DLS, the smaller arm's) or S S^T (stacked DLS) [-].
   /// EAC-IK without exact diagnostics reports sigma_0^2 when it is certified above that.
   Scalar min_eigenvalue = 0;
-  Scalar damping = 0;   ///< mu^2 added in the solve [-]
-  int substeps = 0;     ///< integration sub-steps used this period
-  int saturated = 0;    ///< joints the limit-aware solve held at a bound (first sub-step)
+  Scalar damping = 0;     ///< mu^2 added in the solve [-]
+  int substeps = 0;       ///< integration sub-steps used this period
+  int saturated = 0;      ///< joints the limit-aware solve held at a bound (first sub-step)
   Scalar task_scale = 1;  ///< task scaling of the limit-aware solve (1: full task rate) [-]
-  StepFlags flags;      ///< what shaped the period, in any of its evaluations
+  StepFlags flags;        ///< what shaped the period, in any of its evaluations
   InputFault input_fault = InputFault::None;  ///< what was refused, with RejectedInput
 };
 
@@ -220,10 +219,10 @@ struct StepDiagnostics {
 template <int NJ, typename Scalar = double>
 struct StepOutput {
   using JointVector = Eigen::Matrix<Scalar, NJ, 1>;
-  JointVector command_position;  ///< shaped theta_c [rad] or [m]
-  JointVector command_velocity;  ///< shaped theta_c' [rad/s] or [m/s]
-  JointVector ik_position;       ///< unshaped IK theta at the end of the period
-  JointVector ik_velocity;       ///< mean IK rate over the period
+  JointVector command_position;         ///< shaped theta_c [rad] or [m]
+  JointVector command_velocity;         ///< shaped theta_c' [rad/s] or [m/s]
+  JointVector ik_position;              ///< unshaped IK theta at the end of the period
+  JointVector ik_velocity;              ///< mean IK rate over the period
   StepDiagnostics<Scalar> diagnostics;  ///< see StepDiagnostics
   StepStatus status = StepStatus::Ok;   ///< see StepStatus
 };

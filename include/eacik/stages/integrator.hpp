@@ -111,10 +111,10 @@ struct IntegrationParams {
 /// What the first evaluation of a period tells the choice of sub-steps.
 template <typename Scalar>
 struct SubstepSignals {
-  Scalar max_error = 0;         ///< max eps at the period's start [w]
-  bool near_rank_loss = false;  ///< the law's correction near rank loss overshoots (EAC-IK)
+  Scalar max_error = 0;             ///< max eps at the period's start [w]
+  bool near_rank_loss = false;      ///< the law's correction near rank loss overshoots (EAC-IK)
   bool references_at_rest = false;  ///< every hand's asked motion in one period < max eps
-  bool rank_signals = false;    ///< the law reports rank loss and stalls (EAC-IK)
+  bool rank_signals = false;        ///< the law reports rank loss and stalls (EAC-IK)
 };
 
 /// Chooses each period's sub-steps: the fixed count, or max_substeps in large transients, near
@@ -148,11 +148,10 @@ class SubstepChoice {
     const bool in_band = s.rank_signals && adaptive &&
                          s.max_error > Scalar(p_.substep_singular_floor) &&
                          s.max_error < Scalar(p_.substep_stall_error) && s.references_at_rest;
-    stalled_ = in_band &&
-               (stalled_ || (eps_prev_ > Scalar(0) && s.max_error > stall_ratio_ * eps_prev_));
+    stalled_ =
+        in_band && (stalled_ || (eps_prev_ > Scalar(0) && s.max_error > stall_ratio_ * eps_prev_));
     eps_prev_ = s.max_error;
-    if (adaptive &&
-        (s.max_error > Scalar(p_.substep_error) || s.near_rank_loss || stalled_)) {
+    if (adaptive && (s.max_error > Scalar(p_.substep_error) || s.near_rank_loss || stalled_)) {
       return p_.max_substeps;
     }
     return m;
@@ -259,7 +258,8 @@ template <int NJ, typename Scalar>
 class ConfiguredIntegrator {
  public:
   using JointVector = Eigen::Matrix<Scalar, NJ, 1>;
-  ConfiguredIntegrator(const IntegrationParams& p, int n) : scheme_(p.scheme), euler_(n), pece_(n) {}
+  ConfiguredIntegrator(const IntegrationParams& p, int n)
+      : scheme_(p.scheme), euler_(n), pece_(n) {}
   void restart() { pece_.restart(); }  ///< forgets the multistep history
   /// One step of h [s]: see EulerStep::advance and PeceStep::advance.
   template <typename Evaluate>

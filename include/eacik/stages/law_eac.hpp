@@ -63,7 +63,7 @@ struct EacLaw {
     void solve(const Terms& t, const JointVector& u, JointVector& rate, LawReport<Scalar>& r) {
       const TaskState<Scalar>& s = *t.task;
       const Scalar mp = s.position_weight, ma = s.orientation_weight;
-      const Matrix3 C = cost_gradient<Scalar>(s.lambda, s.eps, s.gamma);      // eq. (17)
+      const Matrix3 C = cost_gradient<Scalar>(s.lambda, s.eps, s.gamma);       // eq. (17)
       const Vector6 n1 = normalized_gradient<Scalar>(s.e1, s.eps[0], mp, ma);  // eq. (18)
       const Vector6 n2 = normalized_gradient<Scalar>(s.e2, s.eps[1], mp, ma);
       const Vector6 n12 = normalized_gradient<Scalar>(s.e12, s.eps[2], mp, ma);

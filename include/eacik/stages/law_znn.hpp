@@ -1,6 +1,6 @@
 // The ZNN baseline: a zeroing neural network on each hand's 6-D pose error, E_k' = -k Phi(E_k),
-// solved as J1k thd_k = a_k + k Phi(E_k) (docs/method.md §5; not the inequality-constrained ZNN of the
-// paper's ref. [31]).
+// solved as J1k thd_k = a_k + k Phi(E_k) (docs/method.md §5; not the inequality-constrained ZNN of
+// the paper's ref. [31]).
 #pragma once
 
 #include <Eigen/Core>
@@ -82,7 +82,8 @@ struct ZnnLaw {
         rhs[i] = (*t.motion)[0][i] + t.gain * p_.activate(t.task->e1[i]);
         rhs[6 + i] = (*t.motion)[1][i] + t.gain * p_.activate(t.task->e2[i]);
       }
-      ls_.solve(t, rhs, u, [](const auto&, int) { return Scalar(0); }, rate);
+      ls_.solve(
+          t, rhs, u, [](const auto&, int) { return Scalar(0); }, rate);
       r.damping = 0;
       r.damped = false;
     }

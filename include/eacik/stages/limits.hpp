@@ -172,8 +172,9 @@ class SaturatedSolve {
   using JointVector = Eigen::Matrix<Scalar, NJ, 1>;
 
   SaturatedSolve() = default;
-  /// Joints of speed limits vmax in `groups` groups: group 0 is [0, split), group 1 [split, n) (groups = 2); `rows`
-  /// is the task rows of one group (fewer free joints than that: the task cannot be reached).
+  /// Joints of speed limits vmax in `groups` groups: group 0 is [0, split), group 1 [split, n)
+  /// (groups = 2); `rows` is the task rows of one group (fewer free joints than that: the task
+  /// cannot be reached).
   SaturatedSolve(const JointVector& vmax, int groups, int split, int rows)
       : groups_(groups), rows_(rows), speed_(vmax) {
     const int n = int(vmax.size());

@@ -18,9 +18,9 @@ namespace eacik {
 
 /// Secondary objectives and the feedforward of the reference motion.
 struct SecondaryParams {
-  bool feedforward = true;     ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
-  double arm_damping = 1e-3;   ///< damping lambda of the per-arm J1k+ of u and its projector [-]
-  double posture_gain = 2.0;   ///< k_p of k_p (pi/range_i)^2 (q* - q)_i, projected [1/s]; 0 = off
+  bool feedforward = true;    ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
+  double arm_damping = 1e-3;  ///< damping lambda of the per-arm J1k+ of u and its projector [-]
+  double posture_gain = 2.0;  ///< k_p of k_p (pi/range_i)^2 (q* - q)_i, projected [1/s]; 0 = off
   double limit_avoidance_gain = 0.0;  ///< k_l of -k_l grad H(q), projected [rad/s]; 0 = off
 
   /// Throws ParameterError naming the first bad field.
@@ -81,7 +81,10 @@ class SecondaryStage {
   /// Limits of both arms (left first) [rad] or [m]; `continuous` lists the continuous joints.
   SecondaryStage(const SecondaryParams& params, int na1, int na2, const JointVector& lower,
                  const JointVector& upper, std::vector<int> continuous)
-      : params_(params), na_{na1, na2}, lower_(lower), upper_(upper),
+      : params_(params),
+        na_{na1, na2},
+        lower_(lower),
+        upper_(upper),
         continuous_(std::move(continuous)) {
     constexpr double kPi = 3.14159265358979323846;
     const int n = na1 + na2;
@@ -93,8 +96,7 @@ class SecondaryStage {
       // Range weighting (pi / range)^2: a short-range joint must not take up the null-space
       // motion and run into its limits; a continuous joint counts as a range of 2 pi.
       const Scalar range = bounded ? upper[i] - lower[i] : Scalar(2 * kPi);
-      posture_weight_[i] =
-          range > Scalar(0) ? Scalar(kPi * kPi) / (range * range) : Scalar(0);
+      posture_weight_[i] = range > Scalar(0) ? Scalar(kPi * kPi) / (range * range) : Scalar(0);
     }
     z_.setZero(n);
   }
@@ -123,8 +125,8 @@ class SecondaryStage {
       u.setZero();
     }
     if (params_.objective() || user) {
-      // N's own null space holds hand motions (docs/method.md §4), so unprojected the objectives would
-      // move the hands.
+      // N's own null space holds hand motions (docs/method.md §4), so unprojected the objectives
+      // would move the hands.
       z_.setZero();
       if (params_.posture_gain > 0) {
         z_ = posture_ - theta;
