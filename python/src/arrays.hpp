@@ -46,7 +46,8 @@ inline Array as_real(py::handle obj, const char* what) {
   }
   const char kind = a.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u') {
-    throw py::type_error(std::string(what) + ": expected an array of real numbers (float or int), got dtype " +
+    throw py::type_error(std::string(what) +
+                         ": expected an array of real numbers (float or int), got dtype " +
                          std::string(py::str(a.dtype())));
   }
   Array out = Array::ensure(a);
@@ -55,7 +56,8 @@ inline Array as_real(py::handle obj, const char* what) {
 }
 
 /// Throws ValueError "<what>: expected shape (3,), got (4,)" unless `a` has exactly `shape`.
-inline void require_shape(const py::array& a, std::initializer_list<ssize_t> shape, const char* what) {
+inline void require_shape(const py::array& a, std::initializer_list<ssize_t> shape,
+                          const char* what) {
   bool ok = a.ndim() == static_cast<ssize_t>(shape.size());
   for (ssize_t i = 0; ok && i < a.ndim(); ++i) ok = a.shape(i) == shape.begin()[i];
   if (!ok) {

@@ -31,7 +31,8 @@ using Reference = eacik::PoseReference<double>;
 
 /// An arm index from Python: 0 (LEFT) or 1 (RIGHT), else IndexError.
 int arm_index(int arm) {
-  if (arm != 0 && arm != 1) throw py::index_error("arm must be 0 (LEFT) or 1 (RIGHT), got " + std::to_string(arm));
+  if (arm != 0 && arm != 1)
+    throw py::index_error("arm must be 0 (LEFT) or 1 (RIGHT), got " + std::to_string(arm));
   return arm;
 }
 
@@ -43,8 +44,10 @@ void read_twist(py::handle twist, Reference& ref, const char* what) {
   if (py::isinstance<py::tuple>(twist) || py::isinstance<py::list>(twist)) {
     const py::sequence s = py::reinterpret_borrow<py::sequence>(twist);
     if (s.size() != 2) {
-      throw py::value_error(name + ": expected a (6,) array or a (linear (3,), angular (3,)) pair, got a sequence of " +
-                            std::to_string(s.size()));
+      throw py::value_error(
+          name +
+          ": expected a (6,) array or a (linear (3,), angular (3,)) pair, got a sequence of " +
+          std::to_string(s.size()));
     }
     read_vector(s[0], ref.linear_velocity, (name + " linear velocity").c_str());
     read_vector(s[1], ref.angular_velocity, (name + " angular velocity").c_str());
@@ -81,10 +84,11 @@ void read_pose(py::handle pose, py::handle twist, Reference& ref, const char* wh
   }
   const Array T = as_real(pose, what);
   if (!(T.ndim() == 2 && T.shape(0) == 4 && T.shape(1) == 4)) {
-    throw py::value_error(std::string(what) +
-                          ": expected a 4x4 matrix (shape (4, 4)), a (position (3,), rotation (3, 3)) "
-                          "pair or a PoseReference, got shape " +
-                          shape_text(T.shape(), T.ndim()));
+    throw py::value_error(
+        std::string(what) +
+        ": expected a 4x4 matrix (shape (4, 4)), a (position (3,), rotation (3, 3)) "
+        "pair or a PoseReference, got shape " +
+        shape_text(T.shape(), T.ndim()));
   }
   const double* p = T.data();
   if (!(p[12] == 0.0 && p[13] == 0.0 && p[14] == 0.0 && p[15] == 1.0)) {
@@ -103,7 +107,8 @@ void read_pose(py::handle pose, py::handle twist, Reference& ref, const char* wh
 /// A solver behind the common interface, with an Input of its sizes for the array forms of step().
 class PySolver {
  public:
-  explicit PySolver(std::unique_ptr<Solver> s) : solver_(std::move(s)), in_(solver_->make_input()) {}
+  explicit PySolver(std::unique_ptr<Solver> s)
+      : solver_(std::move(s)), in_(solver_->make_input()) {}
   virtual ~PySolver() = default;
 
   Solver& solver() { return *solver_; }
@@ -152,7 +157,8 @@ eacik::Method method_from(py::handle m) {
     if (s == "eac" || s == "eacik" || s == "EacIk") return eacik::Method::EacIk;
     if (s == "znn" || s == "Znn") return eacik::Method::Znn;
     if (s == "dls" || s == "Dls") return eacik::Method::Dls;
-    throw py::value_error("method '" + s + "': expected 'eac', 'znn' or 'dls' (or an eacik.Method)");
+    throw py::value_error("method '" + s +
+                          "': expected 'eac', 'znn' or 'dls' (or an eacik.Method)");
   }
   return m.cast<eacik::Method>();
 }
@@ -186,9 +192,9 @@ StaticResult static_solve(const Kinematics& kin, const eacik::SolverParams& para
   read_pose(right, py::none(), r, "right");
   read_vector(q_left, ql, "q_left");
   read_vector(q_right, qr, "q_right");
-  const eacik::StaticSolveResult res = eacik::solve_static(
-      kin, params, b, l, r, ql, qr,
-      options ? *options : eacik::StaticSolveOptions::defaults<double>());
+  const eacik::StaticSolveResult res =
+      eacik::solve_static(kin, params, b, l, r, ql, qr,
+                          options ? *options : eacik::StaticSolveOptions::defaults<double>());
   StaticResult out;
   out.converged = res.converged;
   out.iterations = res.iterations;
@@ -219,8 +225,7 @@ void view_property(py::class_<T>& c, const char* name, M T::*member, bool writab
   if (writable) {
     c.def_property(
         name, [member](py::object self) { return view(self.cast<T&>().*member, self, true); },
-        [member, name](T& self, py::handle value) { read_vector(value, self.*member, name); },
-        doc);
+        [member, name](T& self, py::handle value) { read_vector(value, self.*member, name); }, doc);
   } else {
     c.def_property_readonly(
         name, [member](py::object self) { return view(self.cast<T&>().*member, self, false); },
@@ -229,11 +234,14 @@ void view_property(py::class_<T>& c, const char* name, M T::*member, bool writab
 }
 
 void bind_params(py::module_& m) {
-  py::enum_<eacik::Integrator>(m, "Integrator", "The integration scheme (IntegrationParams.scheme).")
-      .value("Euler", eacik::Integrator::Euler, "explicit Euler: one kinematics pass per (sub-)step")
+  py::enum_<eacik::Integrator>(m, "Integrator",
+                               "The integration scheme (IntegrationParams.scheme).")
+      .value("Euler", eacik::Integrator::Euler,
+             "explicit Euler: one kinematics pass per (sub-)step")
       .value("AdamsBashforthMoulton", eacik::Integrator::AdamsBashforthMoulton,
              "PECE, AB5 predictor and AM5 corrector (the paper's)");
-  py::enum_<eacik::ReducedInverse>(m, "ReducedInverse", "Right inverse of N in EAC-IK (EacParams.inverse).")
+  py::enum_<eacik::ReducedInverse>(m, "ReducedInverse",
+                                   "Right inverse of N in EAC-IK (EacParams.inverse).")
       .value("MinimumNorm", eacik::ReducedInverse::MinimumNorm, "N+ (the paper's)")
       .value("TaskWeighted", eacik::ReducedInverse::TaskWeighted,
              "P N^T (N P N^T)^-1: each hand moves along its error");
@@ -255,20 +263,27 @@ void bind_params(py::module_& m) {
     };
   };
 #define EACIK_FIELD(Type, field, doc) def_readwrite(#field, &Type::field, doc)
-  py::class_<eacik::TaskParams>(m, "TaskParams", "Task errors, weights, competition and gain (SolverParams.task).")
+  py::class_<eacik::TaskParams>(m, "TaskParams",
+                                "Task errors, weights, competition and gain (SolverParams.task).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::TaskParams, position_weight, "mp of M (eq. 8) [-]")
       .EACIK_FIELD(eacik::TaskParams, orientation_weight, "ma of M (eq. 8) [-]")
       .EACIK_FIELD(eacik::TaskParams, gamma, "competition intensity of the softmax (eq. 10) [1/w]")
       .EACIK_FIELD(eacik::TaskParams, gain, "k of V' = -k V, the ZNN and DLS gain too [1/s]")
-      .def("__repr__", repr("TaskParams", {"position_weight", "orientation_weight", "gamma", "gain"}));
-  py::class_<eacik::SecondaryParams>(m, "SecondaryParams", "The secondary input u (SolverParams.secondary).")
+      .def("__repr__",
+           repr("TaskParams", {"position_weight", "orientation_weight", "gamma", "gain"}));
+  py::class_<eacik::SecondaryParams>(m, "SecondaryParams",
+                                     "The secondary input u (SolverParams.secondary).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::SecondaryParams, feedforward, "per-arm reference feedforward through u")
-      .EACIK_FIELD(eacik::SecondaryParams, arm_damping, "damping of the per-arm J1k+ of u and its projector [-]")
-      .EACIK_FIELD(eacik::SecondaryParams, posture_gain, "posture regulation gain, projected [1/s]; 0 = off")
-      .EACIK_FIELD(eacik::SecondaryParams, limit_avoidance_gain, "joint-limit avoidance gain, projected [rad/s]; 0 = off")
-      .def("__repr__", repr("SecondaryParams", {"feedforward", "arm_damping", "posture_gain", "limit_avoidance_gain"}));
+      .EACIK_FIELD(eacik::SecondaryParams, arm_damping,
+                   "damping of the per-arm J1k+ of u and its projector [-]")
+      .EACIK_FIELD(eacik::SecondaryParams, posture_gain,
+                   "posture regulation gain, projected [1/s]; 0 = off")
+      .EACIK_FIELD(eacik::SecondaryParams, limit_avoidance_gain,
+                   "joint-limit avoidance gain, projected [rad/s]; 0 = off")
+      .def("__repr__", repr("SecondaryParams", {"feedforward", "arm_damping", "posture_gain",
+                                                "limit_avoidance_gain"}));
   py::class_<eacik::EacParams>(m, "EacParams", "The EAC-IK law (SolverParams.eac).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::EacParams, inverse, "right inverse of N (ReducedInverse)")
@@ -278,56 +293,77 @@ void bind_params(py::module_& m) {
   py::class_<eacik::ZnnParams>(m, "ZnnParams", "The ZNN law (SolverParams.znn).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::ZnnParams, activation, "Phi (Activation)")
-      .EACIK_FIELD(eacik::ZnnParams, power_sigmoid_exponent, "p of the power-sigmoid, in [1, 15] [-]")
+      .EACIK_FIELD(eacik::ZnnParams, power_sigmoid_exponent,
+                   "p of the power-sigmoid, in [1, 15] [-]")
       .EACIK_FIELD(eacik::ZnnParams, power_sigmoid_slope, "xi of the power-sigmoid (> 0) [-]")
-      .EACIK_FIELD(eacik::ZnnParams, block_diagonal, "two 6 x na solves instead of the stacked 12 rows")
-      .def("__repr__", repr("ZnnParams", {"activation", "power_sigmoid_exponent", "power_sigmoid_slope", "block_diagonal"}));
+      .EACIK_FIELD(eacik::ZnnParams, block_diagonal,
+                   "two 6 x na solves instead of the stacked 12 rows")
+      .def("__repr__", repr("ZnnParams", {"activation", "power_sigmoid_exponent",
+                                          "power_sigmoid_slope", "block_diagonal"}));
   py::class_<eacik::DlsParams>(m, "DlsParams", "The DLS law (SolverParams.dls).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::DlsParams, mode, "constant or adaptive damping (DampingMode)")
       .EACIK_FIELD(eacik::DlsParams, damping, "mu (constant) or mu_max (adaptive) [-]")
       .EACIK_FIELD(eacik::DlsParams, singular_threshold, "sigma_0 of the adaptive damping")
-      .EACIK_FIELD(eacik::DlsParams, block_diagonal, "two 6 x na solves instead of the stacked 12 rows")
-      .def("__repr__", repr("DlsParams", {"mode", "damping", "singular_threshold", "block_diagonal"}));
+      .EACIK_FIELD(eacik::DlsParams, block_diagonal,
+                   "two 6 x na solves instead of the stacked 12 rows")
+      .def("__repr__",
+           repr("DlsParams", {"mode", "damping", "singular_threshold", "block_diagonal"}));
   py::class_<eacik::LimitParams>(m, "LimitParams", "Limits and how they act (SolverParams.limits).")
       .def(py::init<>())
-      .EACIK_FIELD(eacik::LimitParams, max_joint_speed, "cap on every joint's speed [rad/s] or [m/s] (inf: none)")
-      .EACIK_FIELD(eacik::LimitParams, saturate_in_solve, "limits inside the solve; False: clamped afterwards, as in the paper")
+      .EACIK_FIELD(eacik::LimitParams, max_joint_speed,
+                   "cap on every joint's speed [rad/s] or [m/s] (inf: none)")
+      .EACIK_FIELD(eacik::LimitParams, saturate_in_solve,
+                   "limits inside the solve; False: clamped afterwards, as in the paper")
       .def("__repr__", repr("LimitParams", {"max_joint_speed", "saturate_in_solve"}));
-  py::class_<eacik::IntegrationParams>(m, "IntegrationParams", "Integrator and sub-steps (SolverParams.integration).")
+  py::class_<eacik::IntegrationParams>(m, "IntegrationParams",
+                                       "Integrator and sub-steps (SolverParams.integration).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::IntegrationParams, scheme, "the integrator (Integrator)")
       .EACIK_FIELD(eacik::IntegrationParams, substeps, "sub-steps of every period [-]")
-      .EACIK_FIELD(eacik::IntegrationParams, max_substeps, "above substeps: adaptive sub-steps (Euler only) [-]")
-      .EACIK_FIELD(eacik::IntegrationParams, substep_error, "sub-step when max eps exceeds this [w] (inf: never)")
-      .EACIK_FIELD(eacik::IntegrationParams, substep_singular, "... or when sigma_min(N) is below this (EAC-IK) [-]")
-      .EACIK_FIELD(eacik::IntegrationParams, substep_singular_step, "... and the correction moves a hand by more than this fraction of max eps [-]")
-      .EACIK_FIELD(eacik::IntegrationParams, substep_singular_floor, "... and max eps is above this [w]")
-      .EACIK_FIELD(eacik::IntegrationParams, substep_stall_error, "sub-step small errors that stopped falling, below this [w] (0: off)")
+      .EACIK_FIELD(eacik::IntegrationParams, max_substeps,
+                   "above substeps: adaptive sub-steps (Euler only) [-]")
+      .EACIK_FIELD(eacik::IntegrationParams, substep_error,
+                   "sub-step when max eps exceeds this [w] (inf: never)")
+      .EACIK_FIELD(eacik::IntegrationParams, substep_singular,
+                   "... or when sigma_min(N) is below this (EAC-IK) [-]")
+      .EACIK_FIELD(eacik::IntegrationParams, substep_singular_step,
+                   "... and the correction moves a hand by more than this fraction of max eps [-]")
+      .EACIK_FIELD(eacik::IntegrationParams, substep_singular_floor,
+                   "... and max eps is above this [w]")
+      .EACIK_FIELD(eacik::IntegrationParams, substep_stall_error,
+                   "sub-step small errors that stopped falling, below this [w] (0: off)")
       .EACIK_FIELD(eacik::IntegrationParams, matched_decay, "Euler's gain (1 - exp(-k h))/h")
-      .def("__repr__", repr("IntegrationParams", {"scheme", "substeps", "max_substeps", "substep_error", "substep_singular",
-                                                  "substep_singular_step", "substep_singular_floor", "substep_stall_error", "matched_decay"}));
+      .def("__repr__", repr("IntegrationParams",
+                            {"scheme", "substeps", "max_substeps", "substep_error",
+                             "substep_singular", "substep_singular_step", "substep_singular_floor",
+                             "substep_stall_error", "matched_decay"}));
   py::class_<eacik::ShaperParams>(m, "ShaperParams", "The command shaper (SolverParams.shaper).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::ShaperParams, damping, "xi [-]")
       .EACIK_FIELD(eacik::ShaperParams, frequency, "omega [rad/s]")
       .def("__repr__", repr("ShaperParams", {"damping", "frequency"}));
-  py::class_<eacik::SolverParams>(m, "SolverParams",
-                                  "Every tunable of the solvers, by stage, as in C++. A new SolverParams() is "
-                                  "the recommended configuration; SolverParams.paper() the paper's Section 4.")
+  py::class_<eacik::SolverParams>(
+      m, "SolverParams",
+      "Every tunable of the solvers, by stage, as in C++. A new SolverParams() is "
+      "the recommended configuration; SolverParams.paper() the paper's Section 4.")
       .def(py::init<>())
       .def(py::init<const eacik::SolverParams&>(), "other"_a, "A copy of other.")
-      .def_static("recommended", &eacik::SolverParams::recommended, "The configuration this project recommends (the defaults).")
+      .def_static("recommended", &eacik::SolverParams::recommended,
+                  "The configuration this project recommends (the defaults).")
       .def_static("paper", &eacik::SolverParams::paper, "The paper's Section 4 settings.")
-      .def("copy", [](const eacik::SolverParams& p) { return p; }, "A copy.")
+      .def(
+          "copy", [](const eacik::SolverParams& p) { return p; }, "A copy.")
       .def("__copy__", [](const eacik::SolverParams& p) { return p; })
-      .def("__deepcopy__", [](const eacik::SolverParams& p, py::dict) { return p; }, "memo"_a)
+      .def(
+          "__deepcopy__", [](const eacik::SolverParams& p, py::dict) { return p; }, "memo"_a)
       .def("validate", &eacik::SolverParams::validate<double>,
            "Raises ParameterError naming the first bad field of the stages every method has.")
       .def("validate_all", &eacik::SolverParams::validate_all<double>,
            "validate(), and every law's parameters too.")
       .EACIK_FIELD(eacik::SolverParams, dt, "control period [s]")
-      .EACIK_FIELD(eacik::SolverParams, degraded_error, "a damped solve with max eps above this is Degraded [w]")
+      .EACIK_FIELD(eacik::SolverParams, degraded_error,
+                   "a damped solve with max eps above this is Degraded [w]")
       .EACIK_FIELD(eacik::SolverParams, input_limit, "larger input values are rejected")
       .EACIK_FIELD(eacik::SolverParams, task, "TaskParams")
       .EACIK_FIELD(eacik::SolverParams, secondary, "SecondaryParams")
@@ -337,8 +373,9 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::SolverParams, limits, "LimitParams")
       .EACIK_FIELD(eacik::SolverParams, integration, "IntegrationParams")
       .EACIK_FIELD(eacik::SolverParams, shaper, "ShaperParams")
-      .def("__repr__", repr("SolverParams", {"dt", "degraded_error", "input_limit", "task", "secondary", "eac", "znn",
-                                             "dls", "limits", "integration", "shaper"}));
+      .def("__repr__",
+           repr("SolverParams", {"dt", "degraded_error", "input_limit", "task", "secondary", "eac",
+                                 "znn", "dls", "limits", "integration", "shaper"}));
 #undef EACIK_FIELD
 }
 
@@ -354,28 +391,37 @@ void bind_model(py::module_& m) {
       .def_readonly("multiplier", &eacik::Mimic::multiplier, "[-]")
       .def_readonly("offset", &eacik::Mimic::offset, "[rad] or [m]")
       .def("__repr__", [](const eacik::Mimic& x) {
-        return "Mimic(joint='" + x.joint + "', multiplier=" + std::string(py::repr(py::float_(x.multiplier))) +
+        return "Mimic(joint='" + x.joint +
+               "', multiplier=" + std::string(py::repr(py::float_(x.multiplier))) +
                ", offset=" + std::string(py::repr(py::float_(x.offset))) + ")";
       });
   py::class_<eacik::Joint>(m, "Joint", "One movable joint of a Model.")
       .def_readonly("name", &eacik::Joint::name, "URDF joint name")
       .def_readonly("type", &eacik::Joint::type, "JointType")
-      .def_readonly("parent", &eacik::Joint::parent, "index of the nearest movable ancestor joint, -1 = root link")
+      .def_readonly("parent", &eacik::Joint::parent,
+                    "index of the nearest movable ancestor joint, -1 = root link")
       .def_readonly("parent_link", &eacik::Joint::parent_link, "URDF parent link")
       .def_readonly("child_link", &eacik::Joint::child_link, "URDF child link")
-      .def_property_readonly("axis", [](const eacik::Joint& j) { return copy(j.axis); }, "unit axis in the joint's frame, (3,)")
-      .def_readonly("lower", &eacik::Joint::lower, "position limit [rad] or [m]; -inf for continuous")
-      .def_readonly("upper", &eacik::Joint::upper, "position limit [rad] or [m]; +inf for continuous")
-      .def_readonly("velocity_limit", &eacik::Joint::velocity_limit, "[rad/s] or [m/s] (inf when the URDF gives none)")
+      .def_property_readonly(
+          "axis", [](const eacik::Joint& j) { return copy(j.axis); },
+          "unit axis in the joint's frame, (3,)")
+      .def_readonly("lower", &eacik::Joint::lower,
+                    "position limit [rad] or [m]; -inf for continuous")
+      .def_readonly("upper", &eacik::Joint::upper,
+                    "position limit [rad] or [m]; +inf for continuous")
+      .def_readonly("velocity_limit", &eacik::Joint::velocity_limit,
+                    "[rad/s] or [m/s] (inf when the URDF gives none)")
       .def_readonly("mimic", &eacik::Joint::mimic, "Mimic, or None")
       .def("__repr__", [](const eacik::Joint& j) {
-        return "Joint('" + j.name + "', " + eacik::to_string(j.type) + ", lower=" + std::string(py::repr(py::float_(j.lower))) +
+        return "Joint('" + j.name + "', " + eacik::to_string(j.type) +
+               ", lower=" + std::string(py::repr(py::float_(j.lower))) +
                ", upper=" + std::string(py::repr(py::float_(j.upper))) + ")";
       });
   py::class_<eacik::Model>(m, "Model", "An immutable robot tree (load_urdf, load_urdf_string).")
       .def_property_readonly("name", &eacik::Model::name, "URDF robot name")
       .def_property_readonly("root_link", &eacik::Model::root_link, "URDF root link")
-      .def_property_readonly("joints", &eacik::Model::joints, "the movable joints, depth-first (list of Joint)")
+      .def_property_readonly("joints", &eacik::Model::joints,
+                             "the movable joints, depth-first (list of Joint)")
       .def_property_readonly("num_joints", &eacik::Model::num_joints, "number of movable joints")
       .def_property_readonly(
           "joint_names",
@@ -395,7 +441,8 @@ void bind_model(py::module_& m) {
           "names of the links, depth-first")
       .def("find_joint", &eacik::Model::find_joint, "name"_a, "Index of a movable joint, or -1.")
       .def("find_link", &eacik::Model::find_link, "name"_a, "Index of a link, or -1.")
-      .def("is_fixed_joint", &eacik::Model::is_fixed_joint, "name"_a, "True for a fixed joint of the URDF.")
+      .def("is_fixed_joint", &eacik::Model::is_fixed_joint, "name"_a,
+           "True for a fixed joint of the URDF.")
       .def(
           "joint",
           [](const eacik::Model& md, const std::string& name) {
@@ -414,7 +461,8 @@ void bind_model(py::module_& m) {
             return py::make_tuple(copy(T.translation), copy(T.rotation));
           },
           "link"_a, "q"_a,
-          "(position (3,), rotation (3, 3)) of a link in the root link's frame at q (every movable joint, model order).")
+          "(position (3,), rotation (3, 3)) of a link in the root link's frame at q (every movable "
+          "joint, model order).")
       .def("__repr__", [](const eacik::Model& md) {
         return "Model('" + md.name() + "', " + std::to_string(md.num_joints()) + " joints)";
       });
@@ -424,38 +472,47 @@ void bind_model(py::module_& m) {
         return eacik::load_urdf_file(py::str(py::module_::import("os").attr("fspath")(path)));
       },
       "path"_a,
-        "Parse a URDF file into a Model; raises ModelError naming the file and the culprit.");
+      "Parse a URDF file into a Model; raises ModelError naming the file and the culprit.");
   m.def("load_urdf_string", &eacik::load_urdf_string, "text"_a,
         "Parse a URDF document held in a string; raises ModelError naming the culprit.");
 
-  py::class_<eacik::ChainMimic>(m, "ChainMimic", "A mimic joint on a chain, following a free joint.")
+  py::class_<eacik::ChainMimic>(m, "ChainMimic",
+                                "A mimic joint on a chain, following a free joint.")
       .def_readonly("joint", &eacik::ChainMimic::joint, "the mimic joint, index into Model.joints")
-      .def_readonly("source", &eacik::ChainMimic::source, "the joint it follows, index into Model.joints")
+      .def_readonly("source", &eacik::ChainMimic::source,
+                    "the joint it follows, index into Model.joints")
       .def_readonly("multiplier", &eacik::ChainMimic::multiplier, "[-]")
       .def_readonly("offset", &eacik::ChainMimic::offset, "[rad] or [m]");
   py::class_<eacik::JointBounds>(m, "JointBounds", "Limits of a free joint of a topology.")
       .def_readonly("lower", &eacik::JointBounds::lower, "[rad] or [m]")
       .def_readonly("upper", &eacik::JointBounds::upper, "[rad] or [m]")
       .def_readonly("velocity", &eacik::JointBounds::velocity, "[rad/s] or [m/s]");
-  py::class_<eacik::DualArmTopology>(m, "DualArmTopology",
-                                     "Which joints of a Model form the torso and each arm (make_dual_arm_topology).")
-      .def_readonly("base_link", &eacik::DualArmTopology::base_link, "frame of every pose and Jacobian")
+  py::class_<eacik::DualArmTopology>(
+      m, "DualArmTopology",
+      "Which joints of a Model form the torso and each arm (make_dual_arm_topology).")
+      .def_readonly("base_link", &eacik::DualArmTopology::base_link,
+                    "frame of every pose and Jacobian")
       .def_readonly("tip_links", &eacik::DualArmTopology::tip_links, "tool links (left, right)")
       .def_readonly("split_link", &eacik::DualArmTopology::split_link, "last link the chains share")
-      .def_readonly("torso", &eacik::DualArmTopology::torso, "torso joints, indices into Model.joints")
-      .def_readonly("arms", &eacik::DualArmTopology::arms, "each arm's joints, indices into Model.joints")
+      .def_readonly("torso", &eacik::DualArmTopology::torso,
+                    "torso joints, indices into Model.joints")
+      .def_readonly("arms", &eacik::DualArmTopology::arms,
+                    "each arm's joints, indices into Model.joints")
       .def_readonly("locked", &eacik::DualArmTopology::locked, "locked joint index -> position")
       .def_readonly("mimics", &eacik::DualArmTopology::mimics, "free mimic joints on the chains")
       .def_property_readonly("nb", &eacik::DualArmTopology::nb, "torso joints")
       .def("na", &eacik::DualArmTopology::na, "arm"_a, "joints of arm LEFT (0) or RIGHT (1)")
-      .def("torso_names", &eacik::DualArmTopology::torso_names, "model"_a, "torso joint names, in order")
-      .def("arm_names", &eacik::DualArmTopology::arm_names, "model"_a, "arm"_a, "an arm's joint names, in order")
+      .def("torso_names", &eacik::DualArmTopology::torso_names, "model"_a,
+           "torso joint names, in order")
+      .def("arm_names", &eacik::DualArmTopology::arm_names, "model"_a, "arm"_a,
+           "an arm's joint names, in order")
       .def("bounds", &eacik::DualArmTopology::bounds, "model"_a, "joint"_a,
            "Limits of a free joint (Model index), narrowed by its mimics.");
   m.def(
       "make_dual_arm_topology",
-      [](const eacik::Model& md, const std::string& base, const std::string& left, const std::string& right,
-         std::optional<std::vector<std::string>> torso_joints, std::optional<std::map<std::string, double>> locked) {
+      [](const eacik::Model& md, const std::string& base, const std::string& left,
+         const std::string& right, std::optional<std::vector<std::string>> torso_joints,
+         std::optional<std::map<std::string, double>> locked) {
         eacik::DualArmOptions o;
         if (torso_joints) o.torso_joints = *torso_joints;
         if (locked) o.locked_joints = *locked;
@@ -463,55 +520,92 @@ void bind_model(py::module_& m) {
       },
       "model"_a, "base_link"_a, "left_tip"_a, "right_tip"_a, "torso_joints"_a = py::none(),
       "locked_joints"_a = py::none(),
-      "The dual-arm topology for tool links left_tip and right_tip below base_link. torso_joints: names in "
-      "base-to-split order (None: every movable joint from the base to the split); locked_joints: {name: "
+      "The dual-arm topology for tool links left_tip and right_tip below base_link. torso_joints: "
+      "names in "
+      "base-to-split order (None: every movable joint from the base to the split); locked_joints: "
+      "{name: "
       "position} held fixed. Raises ModelError naming the culprit.");
 }
 
 void bind_kinematics(py::module_& m) {
   py::class_<Tip>(m, "Tip", "Pose and Jacobian of one tool frame, in the base frame.")
-      .def_property_readonly("position", [](py::object s) { return view(s.cast<Tip&>().position, s, false); }, "tip point (3,) [m]")
-      .def_property_readonly("rotation", [](py::object s) { return view(s.cast<Tip&>().rotation, s, false); }, "base_R_tip (3, 3)")
+      .def_property_readonly(
+          "position", [](py::object s) { return view(s.cast<Tip&>().position, s, false); },
+          "tip point (3,) [m]")
+      .def_property_readonly(
+          "rotation", [](py::object s) { return view(s.cast<Tip&>().rotation, s, false); },
+          "base_R_tip (3, 3)")
       .def_property_readonly(
           "jacobian", [](py::object s) { return view(s.cast<Tip&>().jacobian, s, false); },
-          "geometric Jacobian (6, nb + na), torso columns first: rows 0-2 linear [m/s], 3-5 angular [rad/s] per unit rate")
-      .def("matrix", [](const Tip& t) {
-        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-        T.topLeftCorner<3, 3>() = t.rotation;
-        T.topRightCorner<3, 1>() = t.position;
-        return copy(T);
-      }, "The pose as a 4x4 homogeneous matrix.");
-  py::class_<Kinematics>(m, "Kinematics", "Both tips' poses and Jacobians of a dual-arm topology (sizes at run time).")
+          "geometric Jacobian (6, nb + na), torso columns first: rows 0-2 linear [m/s], 3-5 "
+          "angular [rad/s] per unit rate")
+      .def(
+          "matrix",
+          [](const Tip& t) {
+            Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+            T.topLeftCorner<3, 3>() = t.rotation;
+            T.topRightCorner<3, 1>() = t.position;
+            return copy(T);
+          },
+          "The pose as a 4x4 homogeneous matrix.");
+  py::class_<Kinematics>(
+      m, "Kinematics", "Both tips' poses and Jacobians of a dual-arm topology (sizes at run time).")
       .def(py::init<const eacik::Model&, const eacik::DualArmTopology&>(), "model"_a, "topology"_a)
       .def_property_readonly("nb", &Kinematics::nb, "torso joints")
-      .def("na", [](const Kinematics& k, int arm) { return k.na(arm_index(arm)); }, "arm"_a, "joints of arm LEFT (0) or RIGHT (1)")
+      .def(
+          "na", [](const Kinematics& k, int arm) { return k.na(arm_index(arm)); }, "arm"_a,
+          "joints of arm LEFT (0) or RIGHT (1)")
       .def_property_readonly("topology", &Kinematics::topology, "the DualArmTopology used")
       .def(
           "compute",
-          [](const Kinematics& k, py::handle qb, py::handle ql, py::handle qr) { return kinematics_pass(k, qb, ql, qr, true); },
+          [](const Kinematics& k, py::handle qb, py::handle ql, py::handle qr) {
+            return kinematics_pass(k, qb, ql, qr, true);
+          },
           "qb"_a, "q_left"_a, "q_right"_a,
-          "(left, right) Tip: poses and Jacobians at torso position qb (nb,) and arm positions (na_k,).")
+          "(left, right) Tip: poses and Jacobians at torso position qb (nb,) and arm positions "
+          "(na_k,).")
       .def(
           "forward",
-          [](const Kinematics& k, py::handle qb, py::handle ql, py::handle qr) { return kinematics_pass(k, qb, ql, qr, false); },
-          "qb"_a, "q_left"_a, "q_right"_a, "(left, right) Tip with poses only (the Jacobians are zeros).")
-      .def_property_readonly("torso_lower", [](const Kinematics& k) { return copy(k.torso_lower()); }, "[rad] or [m]")
-      .def_property_readonly("torso_upper", [](const Kinematics& k) { return copy(k.torso_upper()); }, "[rad] or [m]")
-      .def_property_readonly("torso_velocity_limit", [](const Kinematics& k) { return copy(k.torso_velocity_limit()); }, "[rad/s] or [m/s]")
-      .def("arm_lower", [](const Kinematics& k, int a) { return copy(k.arm_lower(arm_index(a))); }, "arm"_a, "[rad] or [m]")
-      .def("arm_upper", [](const Kinematics& k, int a) { return copy(k.arm_upper(arm_index(a))); }, "arm"_a, "[rad] or [m]")
-      .def("arm_velocity_limit", [](const Kinematics& k, int a) { return copy(k.arm_velocity_limit(arm_index(a))); }, "arm"_a, "[rad/s] or [m/s]")
-      .def_property_readonly("torso_names", &Kinematics::torso_names, "torso joint names, base to split")
-      .def("arm_names", [](const Kinematics& k, int a) { return k.arm_names(arm_index(a)); }, "arm"_a, "an arm's joint names, split to tip");
+          [](const Kinematics& k, py::handle qb, py::handle ql, py::handle qr) {
+            return kinematics_pass(k, qb, ql, qr, false);
+          },
+          "qb"_a, "q_left"_a, "q_right"_a,
+          "(left, right) Tip with poses only (the Jacobians are zeros).")
+      .def_property_readonly(
+          "torso_lower", [](const Kinematics& k) { return copy(k.torso_lower()); }, "[rad] or [m]")
+      .def_property_readonly(
+          "torso_upper", [](const Kinematics& k) { return copy(k.torso_upper()); }, "[rad] or [m]")
+      .def_property_readonly(
+          "torso_velocity_limit",
+          [](const Kinematics& k) { return copy(k.torso_velocity_limit()); }, "[rad/s] or [m/s]")
+      .def(
+          "arm_lower", [](const Kinematics& k, int a) { return copy(k.arm_lower(arm_index(a))); },
+          "arm"_a, "[rad] or [m]")
+      .def(
+          "arm_upper", [](const Kinematics& k, int a) { return copy(k.arm_upper(arm_index(a))); },
+          "arm"_a, "[rad] or [m]")
+      .def(
+          "arm_velocity_limit",
+          [](const Kinematics& k, int a) { return copy(k.arm_velocity_limit(arm_index(a))); },
+          "arm"_a, "[rad/s] or [m/s]")
+      .def_property_readonly("torso_names", &Kinematics::torso_names,
+                             "torso joint names, base to split")
+      .def(
+          "arm_names", [](const Kinematics& k, int a) { return k.arm_names(arm_index(a)); },
+          "arm"_a, "an arm's joint names, split to tip");
 }
 
 void bind_step_types(py::module_& m) {
   py::enum_<eacik::StepStatus>(m, "StepStatus", "Overall outcome of one control period.")
       .value("Ok", eacik::StepStatus::Ok, "tracked, no limit active")
-      .value("Limited", eacik::StepStatus::Limited, "a velocity or position limit shaped the command")
-      .value("Degraded", eacik::StepStatus::Degraded, "tracking compromised (rank loss with a large error, ...)")
-      .value("RejectedInput", eacik::StepStatus::RejectedInput, "a NaN/inf/invalid input: the previous command is held");
-  py::enum_<eacik::InputFault> fault(m, "InputFault", "What step() refused (with StepStatus.RejectedInput).");
+      .value("Limited", eacik::StepStatus::Limited,
+             "a velocity or position limit shaped the command")
+      .value("Degraded", eacik::StepStatus::Degraded,
+             "tracking compromised (rank loss with a large error, ...)")
+      .value("RejectedInput", eacik::StepStatus::RejectedInput,
+             "a NaN/inf/invalid input: the previous command is held");
+  py::enum_<eacik::InputFault> fault(m, "InputFault",
+                                     "What step() refused (with StepStatus.RejectedInput).");
   fault.value("None_", eacik::InputFault::None, "nothing refused")
       .value("OutputSize", eacik::InputFault::OutputSize)
       .value("TorsoSize", eacik::InputFault::TorsoSize)
@@ -529,9 +623,15 @@ void bind_step_types(py::module_& m) {
       .value("ErrorOverflow", eacik::InputFault::ErrorOverflow);
   // "None" is a keyword; InputFault.None_ is its name, and getattr(InputFault, "None") works too.
   fault.attr("None") = py::cast(eacik::InputFault::None);
-  m.def("to_string", [](eacik::StepStatus s) { return eacik::to_string(s); }, "status"_a, "The status's name ('ok', ...).");
-  m.def("to_string", [](eacik::InputFault f) { return eacik::to_string(f); }, "fault"_a, "What the fault says, naming the field.");
-  m.def("to_string", [](eacik::JointType t) { return eacik::to_string(t); }, "type"_a, "The joint type's name ('revolute', ...).");
+  m.def(
+      "to_string", [](eacik::StepStatus s) { return eacik::to_string(s); }, "status"_a,
+      "The status's name ('ok', ...).");
+  m.def(
+      "to_string", [](eacik::InputFault f) { return eacik::to_string(f); }, "fault"_a,
+      "What the fault says, naming the field.");
+  m.def(
+      "to_string", [](eacik::JointType t) { return eacik::to_string(t); }, "type"_a,
+      "The joint type's name ('revolute', ...).");
 
   py::class_<eacik::StepFlags>(m, "StepFlags", "Why a step got its status (several may hold).")
       .def_readonly("velocity_limited", &eacik::StepFlags::velocity_limited)
@@ -543,10 +643,13 @@ void bind_step_types(py::module_& m) {
       .def_readonly("bad_input", &eacik::StepFlags::bad_input)
       .def("__repr__", [](const eacik::StepFlags& f) {
         std::string s = "StepFlags(";
-        const std::pair<const char*, bool> v[] = {{"velocity_limited", f.velocity_limited}, {"position_limited", f.position_limited},
-                                                  {"task_scaled", f.task_scaled}, {"damped", f.damped},
+        const std::pair<const char*, bool> v[] = {{"velocity_limited", f.velocity_limited},
+                                                  {"position_limited", f.position_limited},
+                                                  {"task_scaled", f.task_scaled},
+                                                  {"damped", f.damped},
                                                   {"orientation_singular", f.orientation_singular},
-                                                  {"numerical_failure", f.numerical_failure}, {"bad_input", f.bad_input}};
+                                                  {"numerical_failure", f.numerical_failure},
+                                                  {"bad_input", f.bad_input}};
         bool first = true;
         for (const auto& [name, on] : v) {
           if (!on) continue;
@@ -556,26 +659,33 @@ void bind_step_types(py::module_& m) {
         return s + ")";
       });
 
-  py::class_<Diagnostics> diag(m, "Diagnostics", "Diagnostics of a period, at the IK state at its start.");
-  view_property(diag, "e1", &Diagnostics::e1, false, "left pose error E1 (6,) ([m], [rad]; base frame)");
+  py::class_<Diagnostics> diag(m, "Diagnostics",
+                               "Diagnostics of a period, at the IK state at its start.");
+  view_property(diag, "e1", &Diagnostics::e1, false,
+                "left pose error E1 (6,) ([m], [rad]; base frame)");
   view_property(diag, "e2", &Diagnostics::e2, false, "right pose error E2 (6,)");
   view_property(diag, "e12", &Diagnostics::e12, false, "synchronization error E12 = E1 - E2 (6,)");
   view_property(diag, "eps", &Diagnostics::eps, false, "weighted norms eps1, eps2, eps3 (3,) [w]");
-  view_property(diag, "lambda_", &Diagnostics::lambda, false, "competition weights (3,) [-] (also getattr(d, 'lambda'))");
+  view_property(diag, "lambda_", &Diagnostics::lambda, false,
+                "competition weights (3,) [-] (also getattr(d, 'lambda'))");
   view_property(diag, "cost", &Diagnostics::cost, false, "V (3,) [w]");
   diag.attr("lambda") = diag.attr("lambda_");
-  diag.def_readonly("min_eigenvalue", &Diagnostics::min_eigenvalue, "smallest eigenvalue of the matrix the law inverts [-]")
+  diag.def_readonly("min_eigenvalue", &Diagnostics::min_eigenvalue,
+                    "smallest eigenvalue of the matrix the law inverts [-]")
       .def_readonly("damping", &Diagnostics::damping, "mu^2 added in the solve [-]")
       .def_readonly("substeps", &Diagnostics::substeps, "integration sub-steps of the period")
-      .def_readonly("saturated", &Diagnostics::saturated, "joints the limit-aware solve held at a bound")
-      .def_readonly("task_scale", &Diagnostics::task_scale, "task scaling of the limit-aware solve (1: full)")
+      .def_readonly("saturated", &Diagnostics::saturated,
+                    "joints the limit-aware solve held at a bound")
+      .def_readonly("task_scale", &Diagnostics::task_scale,
+                    "task scaling of the limit-aware solve (1: full)")
       .def_readonly("flags", &Diagnostics::flags, "StepFlags")
       .def_readonly("input_fault", &Diagnostics::input_fault, "InputFault");
 
-  py::class_<Reference> ref(m, "PoseReference",
-                            "Reference of one tool frame: position (3,) [m], rotation (3, 3), linear_velocity (3,) "
-                            "[m/s], angular_velocity (3,) [rad/s], all in the base frame. Its arrays are views: "
-                            "write into them, or assign arrays of the same shape.");
+  py::class_<Reference> ref(
+      m, "PoseReference",
+      "Reference of one tool frame: position (3,) [m], rotation (3, 3), linear_velocity (3,) "
+      "[m/s], angular_velocity (3,) [rad/s], all in the base frame. Its arrays are views: "
+      "write into them, or assign arrays of the same shape.");
   ref.def(py::init([](py::handle p, py::handle R, py::handle v, py::handle w) {
             Reference r;
             if (!p.is_none()) read_vector(p, r.position, "position");
@@ -585,7 +695,8 @@ void bind_step_types(py::module_& m) {
             return r;
           }),
           "position"_a = py::none(), "rotation"_a = py::none(), "linear_velocity"_a = py::none(),
-          "angular_velocity"_a = py::none(), "Zero position and twist, identity rotation, unless given.")
+          "angular_velocity"_a = py::none(),
+          "Zero position and twist, identity rotation, unless given.")
       .def_static(
           "from_matrix",
           [](py::handle T, py::handle twist) {
@@ -593,50 +704,68 @@ void bind_step_types(py::module_& m) {
             read_pose(T, twist, r, "pose");
             return r;
           },
-          "pose"_a, "twist"_a = py::none(), "From a 4x4 pose and a (6,) twist [linear; angular] (None: zero).")
-      .def("matrix", [](const Reference& r) {
-        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-        T.topLeftCorner<3, 3>() = r.rotation;
-        T.topRightCorner<3, 1>() = r.position;
-        return copy(T);
-      }, "The pose as a 4x4 homogeneous matrix.");
+          "pose"_a, "twist"_a = py::none(),
+          "From a 4x4 pose and a (6,) twist [linear; angular] (None: zero).")
+      .def(
+          "matrix",
+          [](const Reference& r) {
+            Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+            T.topLeftCorner<3, 3>() = r.rotation;
+            T.topRightCorner<3, 1>() = r.position;
+            return copy(T);
+          },
+          "The pose as a 4x4 homogeneous matrix.");
   view_property(ref, "position", &Reference::position, true, "(3,) [m]");
   view_property(ref, "linear_velocity", &Reference::linear_velocity, true, "(3,) [m/s]");
   view_property(ref, "angular_velocity", &Reference::angular_velocity, true, "(3,) [rad/s]");
   ref.def_property(
       "rotation", [](py::object s) { return view(s.cast<Reference&>().rotation, s, true); },
-      [](Reference& r, py::handle R) { read_rotation(read(R, {3, 3}, "rotation").data(), r.rotation); },
+      [](Reference& r, py::handle R) {
+        read_rotation(read(R, {3, 3}, "rotation").data(), r.rotation);
+      },
       "base_R_ref (3, 3)");
 
-  py::class_<Input> in(m, "Input",
-                       "Everything step() needs for one period (Solver.make_input()); its arrays are views "
-                       "to write into in a loop, with Solver.step(input, output).");
-  view_property(in, "torso_position", &Input::torso_position, true, "(nb,) [rad] or [m]: given, not solved");
+  py::class_<Input> in(
+      m, "Input",
+      "Everything step() needs for one period (Solver.make_input()); its arrays are views "
+      "to write into in a loop, with Solver.step(input, output).");
+  view_property(in, "torso_position", &Input::torso_position, true,
+                "(nb,) [rad] or [m]: given, not solved");
   view_property(in, "torso_velocity", &Input::torso_velocity, true, "(nb,) [rad/s] or [m/s]");
-  view_property(in, "secondary", &Input::secondary, true, "(n,) the caller's secondary joint rates, read when use_secondary");
+  view_property(in, "secondary", &Input::secondary, true,
+                "(n,) the caller's secondary joint rates, read when use_secondary");
   in.def_property(
         "left", [](Input& i) { return &i.reference[0]; },
-        [](Input& i, const Reference& r) { i.reference[0] = r; }, py::return_value_policy::reference_internal,
+        [](Input& i, const Reference& r) { i.reference[0] = r; },
+        py::return_value_policy::reference_internal,
         "the left PoseReference (a view into this Input)")
       .def_property(
           "right", [](Input& i) { return &i.reference[1]; },
-          [](Input& i, const Reference& r) { i.reference[1] = r; }, py::return_value_policy::reference_internal,
+          [](Input& i, const Reference& r) { i.reference[1] = r; },
+          py::return_value_policy::reference_internal,
           "the right PoseReference (a view into this Input)")
-      .def_readwrite("use_secondary", &Input::use_secondary, "add secondary to the secondary objectives");
+      .def_readwrite("use_secondary", &Input::use_secondary,
+                     "add secondary to the secondary objectives");
 
-  py::class_<Output> out(m, "Output",
-                         "The command for the next period and what produced it; arrays are read-only views "
-                         "(copy them to keep values across steps that reuse this Output).");
-  view_property(out, "command_position", &Output::command_position, false, "shaped theta_c (n,) [rad] or [m]");
-  view_property(out, "command_velocity", &Output::command_velocity, false, "shaped theta_c' (n,) [rad/s] or [m/s]");
-  view_property(out, "ik_position", &Output::ik_position, false, "unshaped IK theta at the end of the period (n,)");
-  view_property(out, "ik_velocity", &Output::ik_velocity, false, "mean IK rate over the period (n,)");
+  py::class_<Output> out(
+      m, "Output",
+      "The command for the next period and what produced it; arrays are read-only views "
+      "(copy them to keep values across steps that reuse this Output).");
+  view_property(out, "command_position", &Output::command_position, false,
+                "shaped theta_c (n,) [rad] or [m]");
+  view_property(out, "command_velocity", &Output::command_velocity, false,
+                "shaped theta_c' (n,) [rad/s] or [m/s]");
+  view_property(out, "ik_position", &Output::ik_position, false,
+                "unshaped IK theta at the end of the period (n,)");
+  view_property(out, "ik_velocity", &Output::ik_velocity, false,
+                "mean IK rate over the period (n,)");
   out.def_readonly("status", &Output::status, "StepStatus")
       .def_property_readonly(
-          "diagnostics", [](Output& o) { return &o.diagnostics; }, py::return_value_policy::reference_internal,
-          "Diagnostics (a view into this Output)")
-      .def_property_readonly("input_fault", [](const Output& o) { return o.diagnostics.input_fault; },
-                             "diagnostics.input_fault");
+          "diagnostics", [](Output& o) { return &o.diagnostics; },
+          py::return_value_policy::reference_internal, "Diagnostics (a view into this Output)")
+      .def_property_readonly(
+          "input_fault", [](const Output& o) { return o.diagnostics.input_fault; },
+          "diagnostics.input_fault");
 
   py::class_<RunResult>(m, "RunResult", "A whole path stepped by Solver.run(): one row per period.")
       .def_readonly("command_position", &RunResult::command_position, "(T, n)")
@@ -667,30 +796,39 @@ void bind_step_types(py::module_& m) {
              return o;
            }),
            "tolerance"_a = 1e-10, "max_iterations"_a = 500, "damping"_a = 1e-4, "max_step"_a = 0.2)
-      .def_readwrite("tolerance", &eacik::StaticSolveOptions::tolerance, "weighted error norm to reach per arm [w]")
-      .def_readwrite("max_iterations", &eacik::StaticSolveOptions::max_iterations, "Newton iterations at most")
-      .def_readwrite("damping", &eacik::StaticSolveOptions::damping, "damping of the per-arm least-squares step [-]")
-      .def_readwrite("max_step", &eacik::StaticSolveOptions::max_step, "largest joint change per iteration [rad] or [m]");
-  py::class_<StaticResult>(m, "StaticSolveResult", "Outcome of solve_static(), with the solved arm positions.")
+      .def_readwrite("tolerance", &eacik::StaticSolveOptions::tolerance,
+                     "weighted error norm to reach per arm [w]")
+      .def_readwrite("max_iterations", &eacik::StaticSolveOptions::max_iterations,
+                     "Newton iterations at most")
+      .def_readwrite("damping", &eacik::StaticSolveOptions::damping,
+                     "damping of the per-arm least-squares step [-]")
+      .def_readwrite("max_step", &eacik::StaticSolveOptions::max_step,
+                     "largest joint change per iteration [rad] or [m]");
+  py::class_<StaticResult>(m, "StaticSolveResult",
+                           "Outcome of solve_static(), with the solved arm positions.")
       .def_readonly("converged", &StaticResult::converged, "both arms within tolerance")
       .def_readonly("iterations", &StaticResult::iterations, "iterations used")
-      .def_readonly("error", &StaticResult::error, "final weighted error norm per arm (left, right) [w]")
+      .def_readonly("error", &StaticResult::error,
+                    "final weighted error norm per arm (left, right) [w]")
       .def_readonly("message", &StaticResult::message, "why it failed (empty when converged)")
       .def_readonly("q_left", &StaticResult::q_left, "the left arm's positions (na0,)")
       .def_readonly("q_right", &StaticResult::q_right, "the right arm's positions (na1,)")
       .def("__bool__", [](const StaticResult& r) { return r.converged; });
   m.def(
       "solve_static",
-      [](const Kinematics& k, const eacik::SolverParams& p, py::handle qb, py::handle l, py::handle r, py::handle ql,
-         py::handle qr, const eacik::StaticSolveOptions* o) { return static_solve(k, p, qb, l, r, ql, qr, o); },
+      [](const Kinematics& k, const eacik::SolverParams& p, py::handle qb, py::handle l,
+         py::handle r, py::handle ql, py::handle qr,
+         const eacik::StaticSolveOptions* o) { return static_solve(k, p, qb, l, r, ql, qr, o); },
       "kinematics"_a, "params"_a, "torso_position"_a, "left"_a, "right"_a, "q_left"_a, "q_right"_a,
       "options"_a = nullptr,
-      "Brings both arms onto the poses left and right (4x4, (position, rotation) or PoseReference) at torso "
+      "Brings both arms onto the poses left and right (4x4, (position, rotation) or PoseReference) "
+      "at torso "
       "position qb from q_left, q_right, by damped Newton steps inside the limits. Not real-time.");
 }
 
-RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py::handle lr, py::handle rp,
-                   py::handle rr, py::handle lv, py::handle lw, py::handle rv, py::handle rw) {
+RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py::handle lr,
+                   py::handle rp, py::handle rr, py::handle lv, py::handle lw, py::handle rv,
+                   py::handle rw) {
   Solver& s = ps.solver();
   const ssize_t nb = s.kinematics().nb(), n = s.num_joints();
   const Array torso_p = as_real(tp, "torso_position");
@@ -705,8 +843,8 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
   const Array r_p = read(rp, {T, 3}, "right_position"), r_r = read(rr, {T, 3, 3}, "right_rotation");
   // The velocities: None for zero.
   const py::handle vel[4] = {lv, lw, rv, rw};
-  const char* vel_name[4] = {"left_linear_velocity", "left_angular_velocity", "right_linear_velocity",
-                             "right_angular_velocity"};
+  const char* vel_name[4] = {"left_linear_velocity", "left_angular_velocity",
+                             "right_linear_velocity", "right_angular_velocity"};
   Array vel_array[4];
   const double* pv[4] = {nullptr, nullptr, nullptr, nullptr};
   for (int j = 0; j < 4; ++j) {
@@ -717,8 +855,8 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
 
   RunResult res;
   const auto rows = [T](ssize_t c) { return py::array_t<double>({T, c}); };
-  py::array_t<double> cp = rows(n), cv = rows(n), ip = rows(n), iv = rows(n), e1 = rows(6), e2 = rows(6),
-                      e12 = rows(6), eps = rows(3), lam = rows(3), cost = rows(3);
+  py::array_t<double> cp = rows(n), cv = rows(n), ip = rows(n), iv = rows(n), e1 = rows(6),
+                      e2 = rows(6), e12 = rows(6), eps = rows(3), lam = rows(3), cost = rows(3);
   py::array_t<double> mine(T), damp(T), scale(T);
   py::array_t<std::int32_t> sub(T), sat(T);
   py::array_t<std::uint8_t> status(T), fault(T);
@@ -726,9 +864,10 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
     // Pointers taken with the GIL held; the loop touches no Python object.
     const double *ptp = torso_p.data(), *ptv = torso_v.data(), *plp = l_p.data(), *plr = l_r.data(),
                  *prp = r_p.data(), *prr = r_r.data();
-    double *o_cp = cp.mutable_data(), *o_cv = cv.mutable_data(), *o_ip = ip.mutable_data(), *o_iv = iv.mutable_data(),
-           *o_e1 = e1.mutable_data(), *o_e2 = e2.mutable_data(), *o_e12 = e12.mutable_data(), *o_eps = eps.mutable_data(),
-           *o_lam = lam.mutable_data(), *o_cost = cost.mutable_data(), *o_min = mine.mutable_data(),
+    double *o_cp = cp.mutable_data(), *o_cv = cv.mutable_data(), *o_ip = ip.mutable_data(),
+           *o_iv = iv.mutable_data(), *o_e1 = e1.mutable_data(), *o_e2 = e2.mutable_data(),
+           *o_e12 = e12.mutable_data(), *o_eps = eps.mutable_data(), *o_lam = lam.mutable_data(),
+           *o_cost = cost.mutable_data(), *o_min = mine.mutable_data(),
            *o_damp = damp.mutable_data(), *o_scale = scale.mutable_data();
     std::int32_t *o_sub = sub.mutable_data(), *o_sat = sat.mutable_data();
     std::uint8_t *o_st = status.mutable_data(), *o_f = fault.mutable_data();
@@ -747,7 +886,8 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
       R.position = Eigen::Map<const Eigen::Vector3d>(prp + 3 * t);
       read_rotation(plr + 9 * t, L.rotation);
       read_rotation(prr + 9 * t, R.rotation);
-      Eigen::Vector3d* twist[4] = {&L.linear_velocity, &L.angular_velocity, &R.linear_velocity, &R.angular_velocity};
+      Eigen::Vector3d* twist[4] = {&L.linear_velocity, &L.angular_velocity, &R.linear_velocity,
+                                   &R.angular_velocity};
       for (int j = 0; j < 4; ++j) {
         if (pv[j]) {
           *twist[j] = Eigen::Map<const Eigen::Vector3d>(pv[j] + 3 * t);
@@ -805,19 +945,19 @@ void bind_solvers(py::module_& m) {
       .value("RotationVector", Orientation::RotationVector, "e_o = log(R_ref R^T)")
       .value("EulerZYX", Orientation::EulerZYX, "e_o = wrap(rpy_ref - rpy)");
 
-  py::class_<PySolver> s(m, "Solver",
-                         "The interface every dual-arm solver offers (EacIk, ZnnIk, DlsIk; sizes at run time). "
-                         "Not thread-safe: one solver per thread.");
+  py::class_<PySolver> s(
+      m, "Solver",
+      "The interface every dual-arm solver offers (EacIk, ZnnIk, DlsIk; sizes at run time). "
+      "Not thread-safe: one solver per thread.");
   s.def(
-       "step",
-       [](PySolver& ps, const Input& in, Output& out) { return ps.solver().step(in, out); }, "input"_a,
-       "output"_a,
+       "step", [](PySolver& ps, const Input& in, Output& out) { return ps.solver().step(in, out); },
+       "input"_a, "output"_a,
        "One control period from a reused Input into a reused Output (make_input(), make_output()); "
        "returns the StepStatus. Allocates nothing.")
       .def(
           "step",
-          [](PySolver& ps, py::handle tp, py::handle tv, py::handle left, py::handle right, py::handle lt,
-             py::handle rt, py::handle secondary, py::object out) -> py::object {
+          [](PySolver& ps, py::handle tp, py::handle tv, py::handle left, py::handle right,
+             py::handle lt, py::handle rt, py::handle secondary, py::object out) -> py::object {
             Solver& sv = ps.solver();
             Input& in = ps.scratch();
             read_vector(tp, in.torso_position, "torso_position");
@@ -836,18 +976,25 @@ void bind_solvers(py::module_& m) {
           },
           "torso_position"_a, "torso_velocity"_a, "left"_a, "right"_a, "left_twist"_a = py::none(),
           "right_twist"_a = py::none(), "secondary"_a = py::none(), "out"_a = py::none(),
-          "One control period. torso_position, torso_velocity: (nb,); left, right: each hand's pose, a 4x4 "
-          "matrix, a (position (3,), rotation (3, 3)) pair or a PoseReference; left_twist, right_twist: (6,) "
-          "[linear; angular] or a (linear, angular) pair (None: zero); secondary: (n,) joint rates (None: "
-          "none). Returns an Output (out, when given, is written and returned). Float32, integer and "
-          "non-contiguous arrays are converted to float64; wrong shapes raise ValueError; non-finite values "
+          "One control period. torso_position, torso_velocity: (nb,); left, right: each hand's "
+          "pose, a 4x4 "
+          "matrix, a (position (3,), rotation (3, 3)) pair or a PoseReference; left_twist, "
+          "right_twist: (6,) "
+          "[linear; angular] or a (linear, angular) pair (None: zero); secondary: (n,) joint rates "
+          "(None: "
+          "none). Returns an Output (out, when given, is written and returned). Float32, integer "
+          "and "
+          "non-contiguous arrays are converted to float64; wrong shapes raise ValueError; "
+          "non-finite values "
           "give StepStatus.RejectedInput.")
-      .def("run", &run_path, "torso_position"_a, "torso_velocity"_a, "left_position"_a, "left_rotation"_a,
-           "right_position"_a, "right_rotation"_a, "left_linear_velocity"_a = py::none(),
-           "left_angular_velocity"_a = py::none(), "right_linear_velocity"_a = py::none(),
-           "right_angular_velocity"_a = py::none(),
-           "Steps a whole path of T periods in C++ (the GIL released): torso (T, nb) and its rates, per hand "
-           "positions (T, 3), rotations (T, 3, 3), velocities (T, 3) (None: zero). Continues from the "
+      .def("run", &run_path, "torso_position"_a, "torso_velocity"_a, "left_position"_a,
+           "left_rotation"_a, "right_position"_a, "right_rotation"_a,
+           "left_linear_velocity"_a = py::none(), "left_angular_velocity"_a = py::none(),
+           "right_linear_velocity"_a = py::none(), "right_angular_velocity"_a = py::none(),
+           "Steps a whole path of T periods in C++ (the GIL released): torso (T, nb) and its "
+           "rates, per hand "
+           "positions (T, 3), rotations (T, 3, 3), velocities (T, 3) (None: zero). Continues from "
+           "the "
            "solver's state. Returns a RunResult.")
       .def(
           "reset",
@@ -867,32 +1014,49 @@ void bind_solvers(py::module_& m) {
             read_vector(q, v, "posture");
             ps.solver().set_posture(v);
           },
-          "posture"_a, "Sets the posture target q* (n,), left arm first; raises ParameterError outside the limits.")
+          "posture"_a,
+          "Sets the posture target q* (n,), left arm first; raises ParameterError outside the "
+          "limits.")
       .def(
           "solve_static",
           [](PySolver& ps, py::handle qb, py::handle l, py::handle r, py::handle ql, py::handle qr,
              const eacik::StaticSolveOptions* o) {
-            return static_solve(ps.solver().kinematics(), ps.solver().params(), qb, l, r, ql, qr, o);
+            return static_solve(ps.solver().kinematics(), ps.solver().params(), qb, l, r, ql, qr,
+                                o);
           },
           "torso_position"_a, "left"_a, "right"_a, "q_left"_a, "q_right"_a, "options"_a = nullptr,
-          "solve_static() over this solver's kinematics and weights: both arms onto the poses from q_left, "
+          "solve_static() over this solver's kinematics and weights: both arms onto the poses from "
+          "q_left, "
           "q_right. Returns a StaticSolveResult with q_left, q_right. Not real-time.")
-      .def("make_input", [](PySolver& ps) { return ps.solver().make_input(); }, "An Input of this solver's sizes.")
-      .def("make_output", [](PySolver& ps) { return ps.solver().make_output(); }, "An Output of this solver's sizes.")
-      .def_property_readonly("kinematics", [](PySolver& ps) { return &ps.solver().kinematics(); },
-                             py::return_value_policy::reference_internal, "the arms' Kinematics")
-      .def_property_readonly("params", [](PySolver& ps) { return ps.solver().params(); },
-                             "a copy of the validated SolverParams")
-      .def_property_readonly("position", [](PySolver& ps) { return copy(ps.solver().position()); },
-                             "IK state theta (n,) [rad] or [m]")
-      .def_property_readonly("lower_limit", [](PySolver& ps) { return copy(ps.solver().lower_limit()); }, "(n,)")
-      .def_property_readonly("upper_limit", [](PySolver& ps) { return copy(ps.solver().upper_limit()); }, "(n,)")
-      .def_property_readonly("speed_limit", [](PySolver& ps) { return copy(ps.solver().speed_limit()); },
-                             "effective speed limits (n,)")
-      .def_property_readonly("num_joints", [](PySolver& ps) { return ps.solver().num_joints(); }, "both arms' joints")
-      .def_property_readonly("nb", [](PySolver& ps) { return ps.solver().kinematics().nb(); }, "torso joints")
-      .def_property_readonly("method", [](PySolver& ps) { return std::string(ps.solver().method()); },
-                             "'eac', 'znn' or 'dls'")
+      .def(
+          "make_input", [](PySolver& ps) { return ps.solver().make_input(); },
+          "An Input of this solver's sizes.")
+      .def(
+          "make_output", [](PySolver& ps) { return ps.solver().make_output(); },
+          "An Output of this solver's sizes.")
+      .def_property_readonly(
+          "kinematics", [](PySolver& ps) { return &ps.solver().kinematics(); },
+          py::return_value_policy::reference_internal, "the arms' Kinematics")
+      .def_property_readonly(
+          "params", [](PySolver& ps) { return ps.solver().params(); },
+          "a copy of the validated SolverParams")
+      .def_property_readonly(
+          "position", [](PySolver& ps) { return copy(ps.solver().position()); },
+          "IK state theta (n,) [rad] or [m]")
+      .def_property_readonly(
+          "lower_limit", [](PySolver& ps) { return copy(ps.solver().lower_limit()); }, "(n,)")
+      .def_property_readonly(
+          "upper_limit", [](PySolver& ps) { return copy(ps.solver().upper_limit()); }, "(n,)")
+      .def_property_readonly(
+          "speed_limit", [](PySolver& ps) { return copy(ps.solver().speed_limit()); },
+          "effective speed limits (n,)")
+      .def_property_readonly(
+          "num_joints", [](PySolver& ps) { return ps.solver().num_joints(); }, "both arms' joints")
+      .def_property_readonly(
+          "nb", [](PySolver& ps) { return ps.solver().kinematics().nb(); }, "torso joints")
+      .def_property_readonly(
+          "method", [](PySolver& ps) { return std::string(ps.solver().method()); },
+          "'eac', 'znn' or 'dls'")
       .def_property_readonly(
           "joint_names",
           [](PySolver& ps) {
@@ -902,42 +1066,54 @@ void bind_solvers(py::module_& m) {
             return n;
           },
           "both arms' joint names, left first")
-      .def_property_readonly("torso_names", [](PySolver& ps) { return ps.solver().kinematics().torso_names(); },
-                             "torso joint names");
+      .def_property_readonly(
+          "torso_names", [](PySolver& ps) { return ps.solver().kinematics().torso_names(); },
+          "torso joint names");
 
   const char* ctor_doc = "(model, topology, params=None): raises ModelError / ParameterError.";
   py::class_<PyEacIk, PySolver>(m, "EacIk", "EAC-IK, sizes at run time.")
-      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t, const eacik::SolverParams* p,
-                       Orientation o) {
+      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
+                       const eacik::SolverParams* p, Orientation o) {
              return std::unique_ptr<PyEacIk>(static_cast<PyEacIk*>(
                  make(eacik::Method::EacIk, md, t, p ? *p : eacik::SolverParams{}, o).release()));
            }),
-           "model"_a, "topology"_a, "params"_a = nullptr, "orientation"_a = Orientation::RotationVector, ctor_doc);
+           "model"_a, "topology"_a, "params"_a = nullptr,
+           "orientation"_a = Orientation::RotationVector, ctor_doc);
   py::class_<PyZnnIk, PySolver>(m, "ZnnIk", "The ZNN baseline, sizes at run time.")
-      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t, const eacik::SolverParams* p) {
+      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
+                       const eacik::SolverParams* p) {
              return std::unique_ptr<PyZnnIk>(static_cast<PyZnnIk*>(
-                 make(eacik::Method::Znn, md, t, p ? *p : eacik::SolverParams{}, Orientation::RotationVector).release()));
+                 make(eacik::Method::Znn, md, t, p ? *p : eacik::SolverParams{},
+                      Orientation::RotationVector)
+                     .release()));
            }),
            "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
   py::class_<PyDlsIk, PySolver>(m, "DlsIk", "The damped-least-squares baseline, sizes at run time.")
-      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t, const eacik::SolverParams* p) {
+      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
+                       const eacik::SolverParams* p) {
              return std::unique_ptr<PyDlsIk>(static_cast<PyDlsIk*>(
-                 make(eacik::Method::Dls, md, t, p ? *p : eacik::SolverParams{}, Orientation::RotationVector).release()));
+                 make(eacik::Method::Dls, md, t, p ? *p : eacik::SolverParams{},
+                      Orientation::RotationVector)
+                     .release()));
            }),
            "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
   m.def(
       "make_solver",
-      [](py::handle method, const eacik::Model& md, const eacik::DualArmTopology& t, const eacik::SolverParams* p) {
-        return make(method_from(method), md, t, p ? *p : eacik::SolverParams{}, Orientation::RotationVector);
+      [](py::handle method, const eacik::Model& md, const eacik::DualArmTopology& t,
+         const eacik::SolverParams* p) {
+        return make(method_from(method), md, t, p ? *p : eacik::SolverParams{},
+                    Orientation::RotationVector);
       },
       "method"_a, "model"_a, "topology"_a, "params"_a = nullptr,
       "A solver of the given Method (or 'eac', 'znn', 'dls'): an EacIk, ZnnIk or DlsIk.");
 }
 
 void bind_paper(py::module_& m) {
-  py::module_ p = m.def_submodule("paper", "The paper's Section 4 path and posture, for examples and reproductions.");
-  p.def("comfort_posture", [] { return copy(eacik::paper::comfort_posture()); },
-        "A comfortable posture of the shipped 22-DOF model's arms (16,) [rad], left arm first.");
+  py::module_ p = m.def_submodule(
+      "paper", "The paper's Section 4 path and posture, for examples and reproductions.");
+  p.def(
+      "comfort_posture", [] { return copy(eacik::paper::comfort_posture()); },
+      "A comfortable posture of the shipped 22-DOF model's arms (16,) [rad], left arm first.");
   p.def(
       "torso",
       [](double t) {
@@ -948,8 +1124,11 @@ void bind_paper(py::module_& m) {
       "t"_a, "Section 4 torso motion at t [s]: (position (3,) [rad], rate (3,) [rad/s]).");
   p.def(
       "section4",
-      [](int arm, double t) { return eacik::paper::to_pose_reference(eacik::paper::section4(arm_index(arm), t)); }, "arm"_a,
-      "t"_a, "Section 4 reference of arm LEFT (0) or RIGHT (1) at t [s], a PoseReference.");
+      [](int arm, double t) {
+        return eacik::paper::to_pose_reference(eacik::paper::section4(arm_index(arm), t));
+      },
+      "arm"_a, "t"_a,
+      "Section 4 reference of arm LEFT (0) or RIGHT (1) at t [s], a PoseReference.");
   p.def(
       "section4_path",
       [](py::handle times) {
@@ -957,20 +1136,25 @@ void bind_paper(py::module_& m) {
         if (ts.ndim() != 1) throw py::value_error("t: expected a 1-D array of times");
         const ssize_t T = ts.shape(0);
         py::array_t<double> tp({T, ssize_t(3)}), tv({T, ssize_t(3)});
-        py::array_t<double> pos[2] = {py::array_t<double>({T, ssize_t(3)}), py::array_t<double>({T, ssize_t(3)})};
+        py::array_t<double> pos[2] = {py::array_t<double>({T, ssize_t(3)}),
+                                      py::array_t<double>({T, ssize_t(3)})};
         py::array_t<double> rot[2] = {py::array_t<double>({T, ssize_t(3), ssize_t(3)}),
                                       py::array_t<double>({T, ssize_t(3), ssize_t(3)})};
-        py::array_t<double> lin[2] = {py::array_t<double>({T, ssize_t(3)}), py::array_t<double>({T, ssize_t(3)})};
-        py::array_t<double> ang[2] = {py::array_t<double>({T, ssize_t(3)}), py::array_t<double>({T, ssize_t(3)})};
+        py::array_t<double> lin[2] = {py::array_t<double>({T, ssize_t(3)}),
+                                      py::array_t<double>({T, ssize_t(3)})};
+        py::array_t<double> ang[2] = {py::array_t<double>({T, ssize_t(3)}),
+                                      py::array_t<double>({T, ssize_t(3)})};
         for (ssize_t i = 0; i < T; ++i) {
           Eigen::Vector3d q, qd;
           eacik::paper::torso(ts.data()[i], q, qd);
           Eigen::Map<Eigen::Vector3d>(tp.mutable_data() + 3 * i) = q;
           Eigen::Map<Eigen::Vector3d>(tv.mutable_data() + 3 * i) = qd;
           for (int k = 0; k < 2; ++k) {
-            const Reference r = eacik::paper::to_pose_reference(eacik::paper::section4(k, ts.data()[i]));
+            const Reference r =
+                eacik::paper::to_pose_reference(eacik::paper::section4(k, ts.data()[i]));
             Eigen::Map<Eigen::Vector3d>(pos[k].mutable_data() + 3 * i) = r.position;
-            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rot[k].mutable_data() + 9 * i) = r.rotation;
+            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rot[k].mutable_data() +
+                                                                     9 * i) = r.rotation;
             Eigen::Map<Eigen::Vector3d>(lin[k].mutable_data() + 3 * i) = r.linear_velocity;
             Eigen::Map<Eigen::Vector3d>(ang[k].mutable_data() + 3 * i) = r.angular_velocity;
           }
@@ -989,7 +1173,8 @@ void bind_paper(py::module_& m) {
         return d;
       },
       "t"_a,
-      "The Section 4 path sampled at times t (T,): a dict of arrays with the keyword names of Solver.run() "
+      "The Section 4 path sampled at times t (T,): a dict of arrays with the keyword names of "
+      "Solver.run() "
       "(solver.run(**path)).");
 }
 
@@ -997,7 +1182,8 @@ void bind_paper(py::module_& m) {
 
 PYBIND11_MODULE(_eacik, m) {
   using namespace eacik_python;
-  m.doc() = "eacik: real-time bimanual inverse kinematics (EAC-IK, ZNN, DLS) for humanoid upper bodies.";
+  m.doc() =
+      "eacik: real-time bimanual inverse kinematics (EAC-IK, ZNN, DLS) for humanoid upper bodies.";
   py::register_exception<eacik::ModelError>(m, "ModelError", PyExc_ValueError);
   py::register_exception<eacik::ParameterError>(m, "ParameterError", PyExc_ValueError);
   m.attr("LEFT") = int(eacik::kLeft);

@@ -39,7 +39,8 @@ int bench(const char* urdf, long steps, int repeats) {
     eacik::paper::torso(i * 1e-3, qb, qbd);
     path[i].torso_position = qb;
     path[i].torso_velocity = qbd;
-    for (int k = 0; k < 2; ++k) path[i].reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, i * 1e-3));
+    for (int k = 0; k < 2; ++k)
+      path[i].reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, i * 1e-3));
   }
   Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
   ik.solve_static(path[0].torso_position, path[0].reference[0], path[0].reference[1], q1, q2);
@@ -56,7 +57,8 @@ int bench(const char* urdf, long steps, int repeats) {
       in.reference = path[i].reference;
       ik.step(in, out);
     }
-    per_step.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps);
+    per_step.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps);
   }
   std::sort(per_step.begin(), per_step.end());
   std::printf("%.9e\n", per_step[per_step.size() / 2]);
@@ -66,7 +68,8 @@ int bench(const char* urdf, long steps, int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 5 && std::string(argv[1]) == "--bench") return bench(argv[2], std::atol(argv[3]), std::atoi(argv[4]));
+  if (argc == 5 && std::string(argv[1]) == "--bench")
+    return bench(argv[2], std::atol(argv[3]), std::atoi(argv[4]));
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s <urdf> <out_dir> <steps>\n", argv[0]);
     return 2;
@@ -80,16 +83,17 @@ int main(int argc, char** argv) {
 
   const std::pair<const char*, eacik::Method> methods[] = {
       {"eac", eacik::Method::EacIk}, {"znn", eacik::Method::Znn}, {"dls", eacik::Method::Dls}};
-  for (const auto& [config, params] :
-       {std::pair{"recommended", eacik::SolverParams::recommended()}, std::pair{"paper", eacik::SolverParams::paper()}}) {
+  for (const auto& [config, params] : {std::pair{"recommended", eacik::SolverParams::recommended()},
+                                       std::pair{"paper", eacik::SolverParams::paper()}}) {
     for (const auto& [name, method] : methods) {
       auto ik = eacik::make_solver<Dyn, Dyn>(method, model, topo, params);
       ik->set_posture(posture);
       Eigen::Vector3d qb, qbd;
       eacik::paper::torso(0.0, qb, qbd);
       Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
-      const auto start = ik->solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0)),
-                                          eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0)), q1, q2);
+      const auto start =
+          ik->solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0)),
+                           eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0)), q1, q2);
       if (!start.converged) {
         std::fprintf(stderr, "static solve: %s\n", start.message.c_str());
         return 1;
