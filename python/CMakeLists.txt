@@ -2,10 +2,12 @@
 # ${CMAKE_CURRENT_BINARY_DIR}/eacik so that PYTHONPATH=<build>/python imports it from the build tree.
 set(EACIK_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/eacik)
 
-pybind11_add_module(_eacik MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimization (the solvers are in libeacik already) and no strip.
+pybind11_add_module(_eacik MODULE NO_EXTRAS src/module.cpp)
 target_link_libraries(_eacik PRIVATE eacik eacik_paper eacik_warnings)
 set_target_properties(_eacik PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${EACIK_PYTHON_PACKAGE_DIR}
-                                        CXX_EXTENSIONS OFF)
+                                        CXX_EXTENSIONS OFF CXX_VISIBILITY_PRESET hidden
+                                        VISIBILITY_INLINES_HIDDEN ON)
 
 set(EACIK_PYTHON_FILES eacik/__init__.py eacik/_eacik.pyi eacik/py.typed)
 set(_copied)
@@ -37,10 +39,10 @@ if(EACIK_BUILD_TESTS)
   add_executable(eacik_python_reference tests/section4_reference.cpp)
   target_link_libraries(eacik_python_reference PRIVATE eacik eacik_paper eacik_warnings)
   add_test(NAME python_tests
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_pytest.py -q
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_pytest.py -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};EACIK_PYTHON_REFERENCE=$<TARGET_FILE:eacik_python_reference>;EACIK_MODEL_DIR=${EACIK_MODEL_DIR}"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;EACIK_PYTHON_REFERENCE=$<TARGET_FILE:eacik_python_reference>;EACIK_MODEL_DIR=${EACIK_MODEL_DIR}"
     SKIP_RETURN_CODE 77
     TIMEOUT 300)
 endif()

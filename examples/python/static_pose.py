@@ -24,10 +24,11 @@ topo = eacik.make_dual_arm_topology(model, "base_link", "left_tool", "right_tool
 ik = eacik.EacIk(model, topo)
 
 torso = np.zeros(ik.nb)
-left = (np.array([0.5, 0.3, 0.4]), rpy(np.pi / 6, 0.0, 0.0))    # (position [m], rotation)
+# The Section 4 start poses: in front of the shoulders, palms turned by roll pi/6.
+left = (np.array([0.55, 0.57, 0.45]), rpy(np.pi / 6, 0.0, 0.0))  # (position [m], rotation)
 right = np.eye(4)                                                # or a 4x4 pose
-right[:3, :3] = rpy(-np.pi / 6, 0.0, 0.0)
-right[:3, 3] = [0.5, -0.3, 0.4]
+right[:3, :3] = rpy(np.pi / 6, 0.0, 0.0)
+right[:3, 3] = [0.55, -0.57, 0.45]
 start = eacik.paper.comfort_posture()
 
 res = ik.solve_static(torso, left, right, start[:8], start[8:])
