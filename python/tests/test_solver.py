@@ -143,7 +143,7 @@ def test_nan_and_bad_rotation_are_rejected_input(model, topo):
     assert o.input_fault == eacik.InputFault.TorsoPosition
     o = ik.step(qb, qbd, left, right, secondary=np.full(16, math.nan))
     assert o.input_fault == eacik.InputFault.Secondary
-    o = ik.step(qb, qbd, left, right, right_twist=np.array([0, 0, 0, 0, math.nan, 0]))
+    o = ik.step(qb, qbd, left, right.matrix(), right_twist=np.array([0, 0, 0, 0, math.nan, 0]))
     assert o.input_fault == eacik.InputFault.RightAngularVelocity
     assert np.all(np.isfinite(o.command_position))
     o = ik.step(qb, qbd, left, right)
