@@ -1,6 +1,6 @@
 """The cost of stepping from Python against the C++ loop, side by side (medians).
 
-  PYTHONPATH=build/python /usr/bin/python3 python/bench_step.py [--steps 2000] [--repeats 15]
+  PYTHONPATH=build/python /usr/bin/python3 -P python/bench_step.py [--steps 2000] [--repeats 15]
 
 EAC-IK (recommended parameters, run-time sizes) along the first --steps periods of the Section 4
 path, references precomputed, from the static solve at t = 0. The C++ loop is

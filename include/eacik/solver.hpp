@@ -139,7 +139,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // Both: f(theta) at tau.
   void evaluate(const JointVector& theta, Scalar tau, Scalar h, Scalar k, const Input& in,
                 JointVector& rate, StepFlags& flags);
-  SubstepSignals<Scalar> signals(Scalar eps_max, const JointVector& rate) const;
+  SubstepSignals<Scalar> signals(Scalar eps_max, const JointVector& rate);
   void shape(Output& out, StepFlags& flags);
   InputFault check_input(const Input& in) const;
   void stop();
@@ -537,7 +537,7 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::evaluate(const Jo
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
 SubstepSignals<Scalar> DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::signals(
-    Scalar eps_max, const JointVector& rate) const {
+    Scalar eps_max, const JointVector& rate) {
   SubstepSignals<Scalar> s;
   s.max_error = eps_max;
   s.rank_signals = Law::kRankSignals;
@@ -548,11 +548,12 @@ SubstepSignals<Scalar> DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>:
     // minimum-norm correction grows, and one step of it moves a hand across its error further
     // than the error itself (a second-order term no norm sees).
     if (substeps_.rank_check(eps_max, double(law_report_.min_eigenvalue))) {
+      // The correction in a member: a product with an expression would evaluate it into a heap
+      // temporary for run-time sizes.
+      correction_ = rate - u_;
       for (int k = 0; k < 2; ++k) {
-        const auto c = (k == 0 ? rate.head(na_[0]) : rate.tail(na_[1])) -
-                       (k == 0 ? u_.head(na_[0]) : u_.tail(na_[1]));
         Vector6 motion;
-        motion.noalias() = J1_[k] * c;
+        motion.noalias() = J1_[k] * correction_.segment(k == 0 ? 0 : na_[0], na_[k]);
         s.near_rank_loss =
             s.near_rank_loss || dt * weighted_norm<Scalar>(motion, mp, ma) >
                                     Scalar(params_.integration.substep_singular_step) * eps_max;
