@@ -74,12 +74,9 @@ class HeunStep {
   JointVector end_, slope_, start_;
 };
 
-template <typename Solver>
-double hold_start_and_converge(Solver& ik, double seconds) {
-  const PaperRobot& robot = PaperRobot::get();
-  (void)robot;
-  auto in = ik.make_input();
-  auto out = ik.make_output();
+// The Section 4 torso position and references at t = 0, held (zero twists).
+template <typename Input>
+void held_section4_start(Input& in) {
   Eigen::Vector3d qb, qbd;
   eacik::paper::torso(0.0, qb, qbd);
   in.torso_position = qb;
@@ -88,6 +85,13 @@ double hold_start_and_converge(Solver& ik, double seconds) {
     in.reference[k].linear_velocity.setZero();
     in.reference[k].angular_velocity.setZero();
   }
+}
+
+template <typename Solver>
+double hold_start_and_converge(Solver& ik, double seconds) {
+  auto in = ik.make_input();
+  auto out = ik.make_output();
+  held_section4_start(in);
   typename Solver::ArmVector q1 = ik.position().head(ik.kinematics().na(0));
   typename Solver::ArmVector q2 = ik.position().tail(ik.kinematics().na(1));
   // Start 0.1 rad off the static solution on every joint (inside the limits).
@@ -213,21 +217,15 @@ TEST(LimitAwareSolve, AnUnreachableTaskIsScaledWithItsDirectionKept) {
 }
 
 // On the robot: with one arm joint at its upper limit and the target beyond it, the solve holds
-// that joint (no rate outward) and the law's task is still met by the others: EAC-IK's reduced
-// system N thd = k V + W holds, which clamping afterwards does not give.
-TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndTheReducedLawStillHolds) {
+// that joint (no rate outward), says so, and keeps every joint inside its limits.
+TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndSaysSo) {
   const PaperRobot& robot = PaperRobot::get();
   eacik::SolverParams p = eacik::SolverParams::paper();
   p.integration.scheme = eacik::Integrator::Euler;
   eacik::PaperEacIk ik(robot.model, robot.topo, p);
   auto in = ik.make_input();
   auto out = ik.make_output();
-  Eigen::Vector3d qb, qbd;
-  eacik::paper::torso(0.0, qb, qbd);
-  in.torso_position = qb;
-  for (int k = 0; k < 2; ++k) {
-    in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, 0.0));
-  }
+  held_section4_start(in);
   eacik::PaperEacIk::ArmVector q1 = ik.position().head<8>(), q2 = ik.position().tail<8>();
   ASSERT_TRUE(
       ik.solve_static(in.torso_position, in.reference[0], in.reference[1], q1, q2).converged);
