@@ -94,4 +94,21 @@ class ArmLeastSquares {
   Eigen::LDLT<Matrix12> ldlt_;
 };
 
+/// What the per-arm laws (ZNN, DLS) share: the least-squares solve and its task part; they need no
+/// per-arm inverse of the secondary stage.
+template <int NA, typename Scalar>
+class ArmLaw {
+ public:
+  using Terms = LawTerms<NA, Scalar>;
+  using JointVector = typename Terms::JointVector;
+  /// Both arms' joints n, solved per arm (block_diagonal) or stacked.
+  ArmLaw(int n, bool block_diagonal) : ls_(n, block_diagonal) {}
+  bool needs_inverses() const { return false; }  ///< no per-arm inverse of its own
+  /// The part of the last solve's rate that scales with the task rates.
+  void task_part(const Terms& t, JointVector& task) const { ls_.task_part(t, task); }
+
+ protected:
+  ArmLeastSquares<NA, Scalar> ls_;
+};
+
 }  // namespace eacik

@@ -46,7 +46,7 @@ struct DlsLaw {
   static constexpr bool kRankSignals = false;  ///< no rank-loss sub-steps
 
   template <int NA, typename Scalar>
-  class Impl {
+  class Impl : public ArmLaw<NA, Scalar> {
    public:
     using Terms = LawTerms<NA, Scalar>;
     using JointVector = typename Terms::JointVector;
@@ -54,11 +54,10 @@ struct DlsLaw {
     /// Throws ParameterError on bad `params.dls`.
     template <typename Params>
     Impl(const Params& params, int na1, int na2)
-        : p_(params.dls), ls_(na1 + na2, params.dls.block_diagonal) {
+        : ArmLaw<NA, Scalar>(na1 + na2, params.dls.block_diagonal), p_(params.dls) {
       p_.template validate<Scalar>();
       eig_.compute(Eigen::Matrix<Scalar, 12, 12>::Identity(), Eigen::EigenvaluesOnly);
     }
-    bool needs_inverses() const { return false; }  ///< no per-arm inverse of its own
 
     /// J1k thd_k = a_k + k E_k per arm, thd = u + its damped least-squares correction.
     void solve(const Terms& t, const JointVector& u, JointVector& rate, LawReport<Scalar>& r) {
@@ -82,16 +81,13 @@ struct DlsLaw {
         r.min_eigenvalue = arm <= 0 ? smin : std::min(r.min_eigenvalue, smin);
         return adaptive_damping<Scalar>(sqrt(smin), Scalar(p_.singular_threshold), mu);
       };
-      r.damping = ls_.solve(t, rhs, u, damping, rate);
+      r.damping = this->ls_.solve(t, rhs, u, damping, rate);
       // A constant damping is part of the law itself: only the adaptive one says rank loss.
       r.damped = r.damping > Scalar(0) && p_.mode == DampingMode::Adaptive;
     }
-    /// The part of the last solve's rate that scales with the task rates.
-    void task_part(const Terms& t, JointVector& task) const { ls_.task_part(t, task); }
 
    private:
     DlsParams p_;
-    ArmLeastSquares<NA, Scalar> ls_;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 12, 12>> eig_;
   };
 };

@@ -62,7 +62,7 @@ struct ZnnLaw {
   static constexpr bool kRankSignals = false;  ///< no rank-loss sub-steps
 
   template <int NA, typename Scalar>
-  class Impl {
+  class Impl : public ArmLaw<NA, Scalar> {
    public:
     using Terms = LawTerms<NA, Scalar>;
     using JointVector = typename Terms::JointVector;
@@ -70,10 +70,9 @@ struct ZnnLaw {
     /// Throws ParameterError on bad `params.znn`.
     template <typename Params>
     Impl(const Params& params, int na1, int na2)
-        : p_(params.znn), ls_(na1 + na2, params.znn.block_diagonal) {
+        : ArmLaw<NA, Scalar>(na1 + na2, params.znn.block_diagonal), p_(params.znn) {
       p_.template validate<Scalar>();
     }
-    bool needs_inverses() const { return false; }  ///< no per-arm inverse of its own
 
     /// J1k thd_k = a_k + k Phi(E_k) per arm, thd = u + its least-squares correction.
     void solve(const Terms& t, const JointVector& u, JointVector& rate, LawReport<Scalar>& r) {
@@ -82,17 +81,14 @@ struct ZnnLaw {
         rhs[i] = (*t.motion)[0][i] + t.gain * p_.activate(t.task->e1[i]);
         rhs[6 + i] = (*t.motion)[1][i] + t.gain * p_.activate(t.task->e2[i]);
       }
-      ls_.solve(
+      this->ls_.solve(
           t, rhs, u, [](const auto&, int) { return Scalar(0); }, rate);
       r.damping = 0;
       r.damped = false;
     }
-    /// The part of the last solve's rate that scales with the task rates.
-    void task_part(const Terms& t, JointVector& task) const { ls_.task_part(t, task); }
 
    private:
     ZnnParams p_;
-    ArmLeastSquares<NA, Scalar> ls_;
   };
 };
 
