@@ -86,14 +86,6 @@ target_link_libraries(eacik_paper INTERFACE eacik)
 add_library(eacik_instances INTERFACE)
 target_link_libraries(eacik_instances INTERFACE eacik eacik_paper)
 
-# eacik_add_instances(name sources...): a static library of solver instantiations compiled with
-# other flags (the no-allocation tests' copies without NDEBUG); it carries the same definitions as
-# eacik, which the code that links it shares.
-function(eacik_add_instances name)
-  add_library(${name} STATIC ${ARGN})
-  target_link_libraries(${name} PUBLIC eacik eacik_paper PRIVATE eacik_warnings)
-endfunction()
-
 # Where the shipped models are, for examples and tests run from the build tree.
 set(EACIK_MODEL_DIR "${PROJECT_SOURCE_DIR}/models" CACHE PATH "Directory of the URDF models used by tests and examples")
 

@@ -13,15 +13,15 @@ add_executable(eacik_bench bench_kinematics.cpp bench_solvers.cpp bench_solve_on
 target_link_libraries(eacik_bench PRIVATE eacik_bench_common eacik_warnings benchmark::benchmark_main)
 
 # Fixed-size scaling: bench_scaling_fixed.cpp compiled once per solver and arm length. na = 8 links
-# the precompiled instantiations; every other size is a new solver instantiation of 28-43 s of
-# compilation (docs/reliability.md). The default build has those at na = 4 and 16 for EAC-IK and
-# ZNN; EACIK_BENCH_ALL_SIZES (scripts/bench.sh turns it on) adds na = 6 and 12 and DLS, eight more.
+# the precompiled instantiations (the default build: it checks that the file compiles); every other
+# size is a new solver instantiation of 20-50 s of compilation each. EACIK_BENCH_ALL_SIZES
+# (scripts/bench.sh turns it on) adds na = 4, 6, 12 and 16 for every method, twelve more.
 option(EACIK_BENCH_ALL_SIZES "Fixed-size scaling benchmarks at every arm length, DLS included" OFF)
-set(eacik_scaling_fixed EacIk:EacIk:8 ZnnIk:Znn:8 DlsIk:Dls:8 EacIk:EacIk:4 EacIk:EacIk:16
-    ZnnIk:Znn:4 ZnnIk:Znn:16)
+set(eacik_scaling_fixed EacIk:EacIk:8 ZnnIk:Znn:8 DlsIk:Dls:8)
 if(EACIK_BENCH_ALL_SIZES)
-  list(APPEND eacik_scaling_fixed EacIk:EacIk:6 EacIk:EacIk:12 ZnnIk:Znn:6 ZnnIk:Znn:12
-       DlsIk:Dls:4 DlsIk:Dls:6 DlsIk:Dls:12 DlsIk:Dls:16)
+  foreach(na 4 6 12 16)
+    list(APPEND eacik_scaling_fixed EacIk:EacIk:${na} ZnnIk:Znn:${na} DlsIk:Dls:${na})
+  endforeach()
 endif()
 foreach(entry IN LISTS eacik_scaling_fixed)
   string(REPLACE ":" ";" parts "${entry}")

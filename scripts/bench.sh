@@ -12,7 +12,7 @@ out=results/bench
 mkdir -p "$out"
 
 # ALL_SIZES=1 (default): the fixed-size scaling benchmarks at every arm length, DLS included
-# (EACIK_BENCH_ALL_SIZES, eight more solver instantiations; the option stays in the cache).
+# (EACIK_BENCH_ALL_SIZES, twelve more solver instantiations; the option stays in the cache).
 all_sizes=$([ "${ALL_SIZES:-1}" != 0 ] && echo ON || echo OFF)
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DEACIK_BENCH_ALL_SIZES="$all_sizes"

@@ -2,16 +2,11 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
-# One executable per file. INSTANCES: the solver instantiations to link (default eacik_instances,
-# the library's own; another library of them comes first on the link line, so that its copies are
-# the ones used).
+# One executable per file, linked with the library and its precompiled solver instances.
 function(eacik_add_test name)
-  cmake_parse_arguments(ARG "" "INSTANCES" "SOURCES;LIBS" ${ARGN})
-  if(NOT ARG_INSTANCES)
-    set(ARG_INSTANCES eacik_instances)
-  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_INSTANCES} eacik_warnings GTest::gtest_main ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE eacik_instances eacik_warnings GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
                                            EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -22,48 +17,38 @@ endfunction()
 add_library(eacik_test_robots STATIC robot_generator.cpp)
 target_link_libraries(eacik_test_robots PRIVATE eacik_warnings)
 
+# The memory-safety set: the parser, the topology, the kinematics, hostile inputs to every method,
+# generated robots and the random stress of the step (test_no_alloc). The sanitizer build
+# (EACIK_SANITIZE, the `asan` preset) builds and runs these only: the whole suite instrumented took
+# most of CI's time (docs/reliability.md, "Sanitizers"); every test runs in the Release build.
 eacik_add_test(test_urdf SOURCES test_urdf.cpp)
 eacik_add_test(test_topology SOURCES test_topology.cpp)
 eacik_add_test(test_kinematics SOURCES test_kinematics.cpp)
+eacik_add_test(test_hostile SOURCES test_hostile.cpp)
+eacik_add_test(test_generated_robots SOURCES test_generated_robots.cpp LIBS eacik_test_robots)
+# The no-allocation tests count every heap allocation of the program (count_new.cpp): operator
+# new replaced, and the malloc family wrapped by the linker in the program's objects and the static
+# eacik library (NoAlloc.CountSeesTheLibrarysAllocations fails where that does not hold).
+set(eacik_count_malloc -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=posix_memalign,--wrap=aligned_alloc)
+eacik_add_test(test_no_alloc SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
+target_link_options(test_no_alloc PRIVATE ${eacik_count_malloc})
+if(EACIK_SANITIZE)
+  return()
+endif()
+
 eacik_add_test(test_orientation SOURCES test_orientation.cpp)
 eacik_add_test(test_eac_pieces SOURCES test_eac_pieces.cpp)
 eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_pipeline SOURCES test_pipeline.cpp)
-eacik_add_test(test_hostile SOURCES test_hostile.cpp)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
-eacik_add_test(test_generated_robots SOURCES test_generated_robots.cpp LIBS eacik_test_robots)
 # The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
 # instantiated here (in files of their own, which compile in parallel).
 eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
                test_episodes_float.cpp LIBS eacik_test_robots)
-# Under the sanitizers a simulated second costs about ten times as much: fewer safety episodes.
-if(EACIK_SANITIZE)
-  target_compile_definitions(test_episodes PRIVATE EACIK_SAFETY_EPISODES=2)
-endif()
-# The no-allocation tests need Eigen's allocation check compiled into the solver code they run:
-# the project's build carries EIGEN_RUNTIME_NO_MALLOC, but the check is an eigen_assert, so where
-# the build defines NDEBUG (Release; any configuration of a multi-configuration generator) they
-# link their own instances of the solver types they use, compiled without NDEBUG
-# (NoAllocDeathTest.EigenCheckIsArmed fails if the check is missing). malloc_check.cpp says
-# whether the check is armed, compiled as those instances are.
-get_property(multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
-string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
-set(build_flags " ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ")
-if(multi_config OR build_flags MATCHES " [-/]D *NDEBUG(=[^ ]*)? ")
-  set(checked_types eac_fixed eac_euler_fixed znn_fixed eac_dynamic dls_dynamic)
-  list(TRANSFORM checked_types PREPEND ${PROJECT_SOURCE_DIR}/src/instances/)
-  list(TRANSFORM checked_types APPEND .cpp)
-  eacik_add_instances(eacik_instances_checked ${checked_types} malloc_check.cpp)
-  target_compile_options(eacik_instances_checked PRIVATE -UNDEBUG)
-else()
-  eacik_add_instances(eacik_instances_checked malloc_check.cpp)
-endif()
-set(no_alloc_instances eacik_instances_checked)
-eacik_add_test(test_no_alloc INSTANCES ${no_alloc_instances}
-               SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
 # The solver in float (instantiated here: the precompiled instances are double only).
 eacik_add_test(test_float SOURCES test_float.cpp count_new.cpp)
+target_link_options(test_float PRIVATE ${eacik_count_malloc})
 
 if(orocos_kdl_FOUND)
   eacik_add_test(test_kdl SOURCES test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
@@ -74,19 +59,13 @@ else()
 endif()
 
 # The consumer project, configured and built against the installed package with the same
-# compiler. In a sanitizer build the installed library is instrumented, so the consumer gets the
-# same -fsanitize flags (and runs under the sanitizers too).
-set(consumer_flags)
-if(EACIK_SANITIZE)
-  list(JOIN EACIK_SANITIZE_FLAGS " " consumer_flags)
-endif()
+# compiler.
 add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
                  -DBUILD_TYPE=$<CONFIG>
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-                 "-DCXX_FLAGS=${consumer_flags}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 600)
 

@@ -1,10 +1,10 @@
 // Shared by the no-allocation tests: runs 10^4 steps of a solver with allocation checks armed.
 #pragma once
 
-// Eigen allocates with malloc, not operator new: its own check (an eigen_assert, which NDEBUG
-// would compile out) is what catches a dynamic-size temporary. Both are armed here. The solver
-// code itself comes precompiled, with the same macro and without NDEBUG (tests/CMakeLists.txt).
-#undef NDEBUG
+// Eigen allocates with malloc, not operator new: count_new.cpp counts both, in the program and in
+// the static library's precompiled solver code (the linker's --wrap). Eigen's own check (an
+// eigen_assert, armed by EIGEN_RUNTIME_NO_MALLOC where the build keeps assertions) stops at the
+// first dynamic-size temporary with its location, a second opinion in the sanitizer build.
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "EIGEN_RUNTIME_NO_MALLOC must come from the build, as for the instances linked"
 #endif
@@ -16,7 +16,7 @@
 
 namespace eacik_test {
 
-/// Counts global operator new calls (defined in count_new.cpp).
+/// Counts operator new and malloc-family calls (defined in count_new.cpp).
 extern std::atomic<long> g_allocations;
 
 template <typename S>

@@ -1,27 +1,23 @@
-// The control-loop step performs no heap allocation: global operator new is counted, and Eigen's
-// own check (EIGEN_RUNTIME_NO_MALLOC) is armed during the loop, in the precompiled solver code as
-// well (tests/CMakeLists.txt; NoAllocDeathTest.EigenCheckIsArmed shows it is).
+// The control-loop step performs no heap allocation: every operator new and every malloc-family
+// call from the program and the static eacik library is counted (count_new.cpp), and where the
+// build leaves assertions on (the sanitizer build), Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is
+// armed during the loop as well.
 #include "no_alloc_check.hpp"
 
-namespace eacik::instances {
-bool eigen_malloc_check_armed() noexcept;  // src/instances/malloc_check.cpp
-}
-
-// The solver code runs from the linked instances: they must carry Eigen's check too, or the
-// tests below could not see an Eigen allocation there (the flag is compiled with their flags).
-// Then the check must stop a run-time-size solver's constructor, which sizes Eigen vectors.
-TEST(NoAllocDeathTest, EigenCheckIsArmed) {
-  ASSERT_TRUE(eacik::instances::eigen_malloc_check_armed())
-      << "the linked solver instances are compiled without Eigen's allocation check";
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+// The solver code runs from the linked instances: the count must see allocations made there, or
+// the tests below could not see an Eigen allocation in the step. A run-time-size solver's
+// constructor sizes Eigen vectors with malloc, in the precompiled constructor.
+TEST(NoAlloc, CountSeesTheLibrarysAllocations) {
   using Solver = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic>;
   const auto& robot = eacik_test::PaperRobot::get();
-  EXPECT_DEATH(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        Solver ik(robot.model, robot.topo, eacik::SolverParams::paper());
-      },
-      "heap allocation is forbidden");
+  const long before = eacik_test::g_allocations.load();
+  {
+    Solver ik(robot.model, robot.topo, eacik::SolverParams::paper());
+    EXPECT_EQ(ik.num_joints(), 16);
+  }
+  EXPECT_GT(eacik_test::g_allocations.load() - before, 10)
+      << "the allocation count does not see the library's code (is eacik a shared library here? "
+         "the --wrap link options only reach static libraries)";
 }
 
 TEST(NoAlloc, EacIkFixed) {
