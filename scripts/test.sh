@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what is missing, then:
 #   1. builds everything (Release, build/) and runs the whole test suite (ctest);
-#   2. builds the library, tests and examples with AddressSanitizer + UndefinedBehaviorSanitizer
-#      (preset `asan`, build-asan/) and runs the whole test suite again under them;
+#   2. builds the library and the memory-safety tests with AddressSanitizer +
+#      UndefinedBehaviorSanitizer (clang 14, preset `asan`, build-asan/) and runs them under the
+#      sanitizers (docs/reliability.md lists the set);
 #   3. builds the libFuzzer harness (clang-14, build-fuzz/) and fuzzes the URDF loader for
 #      EACIK_FUZZ_SECONDS (default 60) seconds; any finding fails. Skipped, with a message, when
 #      clang-14 or its runtime (libclang-rt-14-dev) is missing, or when EACIK_FUZZ_SECONDS=0.

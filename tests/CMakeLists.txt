@@ -33,6 +33,9 @@ set(eacik_count_malloc -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=pos
 eacik_add_test(test_no_alloc SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
 target_link_options(test_no_alloc PRIVATE ${eacik_count_malloc})
 if(EACIK_SANITIZE)
+  # Instrumented, a step costs some thirty times as much: 10^3 steps per configuration, and the
+  # stress test's 10^4 periods.
+  target_compile_definitions(test_no_alloc PRIVATE EACIK_NO_ALLOC_STEPS=1000)
   return()
 endif()
 

@@ -1,4 +1,5 @@
-// Shared by the no-allocation tests: runs 10^4 steps of a solver with allocation checks armed.
+// Shared by the no-allocation tests: runs 10^4 steps of a solver with allocation checks armed
+// (10^3 in the sanitizer build, where a step costs some thirty times as much).
 #pragma once
 
 // Eigen allocates with malloc, not operator new: count_new.cpp counts both, in the program and in
@@ -18,6 +19,12 @@ namespace eacik_test {
 
 /// Counts operator new and malloc-family calls (defined in count_new.cpp).
 extern std::atomic<long> g_allocations;
+
+#ifdef EACIK_NO_ALLOC_STEPS
+constexpr int kNoAllocSteps = EACIK_NO_ALLOC_STEPS;
+#else
+constexpr int kNoAllocSteps = 10000;
+#endif
 
 template <typename S>
 void expect_no_allocation() {
@@ -46,9 +53,9 @@ void expect_no_allocation() {
     in.secondary = user;
     in.use_secondary = true;
     eacik::paper::ReferenceNoise noise(eacik::paper::section4, 10.0, 1e-3, 35.0, 7);
-    std::vector<eacik::PoseReference<Scalar>> refs(2 * 10000);
-    std::vector<Eigen::Matrix<Scalar, 3, 1>> torso_q(10000), torso_qd(10000);
-    for (int i = 0; i < 10000; ++i) {
+    std::vector<eacik::PoseReference<Scalar>> refs(2 * kNoAllocSteps);
+    std::vector<Eigen::Matrix<Scalar, 3, 1>> torso_q(kNoAllocSteps), torso_qd(kNoAllocSteps);
+    for (int i = 0; i < kNoAllocSteps; ++i) {
       eacik::paper::torso(i * 1e-3, qb, qbd);
       torso_q[i] = qb.cast<Scalar>();
       torso_qd[i] = qbd.cast<Scalar>();
@@ -60,7 +67,7 @@ void expect_no_allocation() {
     }
     const long before = g_allocations.load();
     Eigen::internal::set_is_malloc_allowed(false);
-    for (int i = 0; i < 10000; ++i) {
+    for (int i = 0; i < kNoAllocSteps; ++i) {
       in.torso_position = torso_q[i];
       in.torso_velocity = torso_qd[i];
       in.reference[0] = refs[2 * i];
@@ -68,7 +75,8 @@ void expect_no_allocation() {
       ik.step(in, out);
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10^4 steps";
+    EXPECT_EQ(g_allocations.load() - before, 0)
+        << "heap allocations in " << kNoAllocSteps << " steps";
     EXPECT_TRUE(out.command_position.allFinite());
   }
 }

@@ -31,7 +31,6 @@ bool SeededRandom::chance(double p) {
 namespace {
 
 using Type = JointSpec::Type;
-constexpr double kPi = 3.14159265358979323846;
 
 std::array<double, 3> unit_axis(SeededRandom& rng, int nominal, double tilt) {
   // The nominal axis, a few degrees off (tilt [rad] at most per component).

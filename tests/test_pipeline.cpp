@@ -260,4 +260,94 @@ TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndSaysSo) {
   }
 }
 
+// The limit-trap detector: a stall needs still inputs, a joint held, an error above stall_error
+// and no progress for stall_time; one retreat per still target; moving inputs re-arm it.
+TEST(Recovery, StallStartsOneRetreatPerStillTarget) {
+  eacik::RecoveryParams p;
+  p.stall_time = 0.01;
+  eacik::StallRecovery<double> r(p);
+  const double dt = 1e-3;
+  // Moving inputs, or nothing held, or a small error: never.
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_FALSE(r.update(false, 0.5, true, false, dt));
+    EXPECT_FALSE(r.update(true, 0.5, false, false, dt));
+    EXPECT_FALSE(r.update(true, 1e-5, true, false, dt));
+  }
+  // Progress over the window starts a new one: an error falling by 1 % a period never stalls.
+  double e = 0.5;
+  for (int i = 0; i < 100; ++i, e *= 0.99) EXPECT_FALSE(r.update(true, e, true, false, dt));
+  // A stall (after one moving period, which ends any window): the retreat starts once the window
+  // has lasted stall_time.
+  EXPECT_FALSE(r.update(false, 0.5, true, false, dt));
+  int started = -1;
+  for (int i = 0; i < 100 && started < 0; ++i) {
+    if (r.update(true, 0.5, true, false, dt)) started = i;
+  }
+  EXPECT_GE(started, 9);
+  EXPECT_LE(started, 11);
+  EXPECT_TRUE(r.retreating());
+  // It ends on arrival; the same still target then starts no second one.
+  EXPECT_FALSE(r.update(true, 0.5, true, true, dt));
+  EXPECT_FALSE(r.retreating());
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(r.update(true, 0.5, true, false, dt));
+  // The inputs move once: armed again.
+  EXPECT_FALSE(r.update(false, 0.5, true, false, dt));
+  bool again = false;
+  for (int i = 0; i < 100 && !again; ++i) again = r.update(true, 0.5, true, false, dt);
+  EXPECT_TRUE(again);
+  // It also ends after retreat_time.
+  for (int i = 0; i < 3100 && r.retreating(); ++i) r.update(true, 0.5, true, false, dt);
+  EXPECT_FALSE(r.retreating());
+  // Disabled: never.
+  p.enabled = false;
+  eacik::StallRecovery<double> off(p);
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(off.update(true, 0.5, true, false, dt));
+}
+
+// A solver held against a still target out of reach retreats at most once (whether it does
+// depends on a joint meeting its limit on the way), inside the limits, then stretches toward the
+// target again and stays there; with recovery off it never retreats.
+TEST(Recovery, AnUnreachableStillTargetGivesOneRetreat) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  for (const bool enabled : {true, false}) {
+    eacik::SolverParams p;
+    p.recovery.enabled = enabled;
+    eacik::DynamicEacIk ik(robot.model, robot.topo, p);
+    const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+    ik.reset(posture.head(8), posture.tail(8));
+    auto in = ik.make_input();
+    auto out = ik.make_output();
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(0.0, qb, qbd);
+    in.torso_position = qb;
+    in.torso_velocity.setZero();
+    in.reference[0] = eacik::paper::to_pose_reference(eacik::paper::section4(0, 0));
+    in.reference[1] = eacik::paper::to_pose_reference(eacik::paper::section4(1, 0));
+    for (auto& r : in.reference) {
+      r.linear_velocity.setZero();
+      r.angular_velocity.setZero();
+    }
+    in.reference[0].position += Eigen::Vector3d(0, 3.0, 0);  // 3 m to the side: out of reach
+    int retreats = 0;
+    bool was = false;
+    for (int i = 0; i < 8000; ++i) {
+      ik.step(in, out);
+      const bool now = out.diagnostics.flags.retreating;
+      if (now && !was) ++retreats;
+      if (now) {
+        EXPECT_EQ(out.status, eacik::StepStatus::Degraded);
+      }
+      was = now;
+      ASSERT_TRUE(out.command_position.allFinite());
+      for (int j = 0; j < 16; ++j) {
+        ASSERT_LE(out.ik_position[j], ik.upper_limit()[j]);
+        ASSERT_GE(out.ik_position[j], ik.lower_limit()[j]);
+        ASSERT_LE(std::abs(out.command_velocity[j]), ik.speed_limit()[j] * (1 + 1e-8));
+      }
+    }
+    EXPECT_LE(retreats, enabled ? 1 : 0);
+    EXPECT_FALSE(out.diagnostics.flags.retreating);
+  }
+}
+
 }  // namespace

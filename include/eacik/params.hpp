@@ -13,6 +13,7 @@
 #include "eacik/stages/law_eac.hpp"
 #include "eacik/stages/law_znn.hpp"
 #include "eacik/stages/limits.hpp"
+#include "eacik/stages/recovery.hpp"
 #include "eacik/stages/secondary.hpp"
 #include "eacik/stages/task.hpp"
 
@@ -73,14 +74,15 @@ struct SolverParams {
   ZnnParams znn;                  ///< the ZNN law
   DlsParams dls;                  ///< the DLS law
   LimitParams limits;             ///< limits and how they act
+  RecoveryParams recovery;        ///< the retreat out of limit traps
   IntegrationParams integration;  ///< integrator and sub-steps
   ShaperParams shaper;            ///< command shaper
 
   /// The configuration this project recommends (the defaults; docs/solver.md explains each).
   static SolverParams recommended() { return SolverParams{}; }
   /// The paper's settings (Section 4): Adams-Bashforth-Moulton, minimum-norm inverse, no
-  /// feedforward, no posture, the stacked 12-row baselines. Limits act inside the solve, as in
-  /// every configuration: where none binds, that is the paper's law.
+  /// feedforward, no posture, the stacked 12-row baselines, no retreat from limit traps. Limits act
+  /// inside the solve, as in every configuration: where none binds, that is the paper's law.
   static SolverParams paper() {
     SolverParams p;
     p.integration.scheme = Integrator::AdamsBashforthMoulton;
@@ -92,6 +94,7 @@ struct SolverParams {
     p.secondary.posture_gain = 0.0;
     p.znn.block_diagonal = false;
     p.dls.block_diagonal = false;
+    p.recovery.enabled = false;
     return p;
   }
 
@@ -107,6 +110,7 @@ struct SolverParams {
     shaper.validate<Scalar>(dt);
     secondary.validate<Scalar>();
     limits.validate<Scalar>();
+    recovery.validate<Scalar>();
     detail::require_threshold<Scalar>("degraded_error", degraded_error);
     detail::require_limit<Scalar>("input_limit", input_limit);
   }

@@ -140,6 +140,13 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   void evaluate(const JointVector& theta, Scalar tau, Scalar h, Scalar k, const Input& in,
                 JointVector& rate, StepFlags& flags);
   SubstepSignals<Scalar> signals(Scalar eps_max, const JointVector& rate);
+  // The period's integration, by the law (sub-steps, limits inside the solve): the step's
+  // diagnostics and flags.
+  void integrate(const Input& in, Diagnostics& d);
+  // The period as a retreat out of a limit trap: theta toward the posture, inside the limits.
+  void retreat(Diagnostics& d);
+  // Whether the references and the torso held still since the last period (and remember them).
+  bool still(const Input& in);
   void shape(Output& out, StepFlags& flags);
   InputFault check_input(const Input& in) const;
   void stop();
@@ -163,6 +170,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   LawImpl law_;
   Integration<kJoints, Scalar> integrator_;
   SubstepChoice<Scalar> substeps_;
+  StallRecovery<Scalar> recovery_;
   Scalar gain_fixed_ = 0, gain_adaptive_ = 0;  // the law's gain at substeps, max_substeps [1/s]
 
   // State. The shaper's: theta_c - theta (at the end of the last period, so the command sent is
@@ -183,6 +191,14 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   TorsoVector qb_;
   ArmVector q1_, q2_;
   JointVector u_, rate_, theta_start_, lo_, hi_, correction_;
+  // The last configuration that tracked its references (max eps below recovery.stall_error, no
+  // joint held): where a retreat goes (the posture target before there is one).
+  JointVector last_good_;
+  bool have_good_ = false;
+  // The last period's inputs, for still().
+  TorsoVector last_qb_;
+  std::array<Reference, 2> last_ref_;
+  bool have_last_ = false;
 };
 
 /// EAC-IK on a torso of NB joints and two arms of NA.
@@ -276,7 +292,8 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
       na_{kin_.na(0), kin_.na(1)},
       law_(params, kin_.na(0), kin_.na(1)),
       integrator_(params.integration, kin_.na(0) + kin_.na(1)),
-      substeps_(params.integration, Scalar(params.task.gain), Scalar(params.dt)) {
+      substeps_(params.integration, Scalar(params.task.gain), Scalar(params.dt)),
+      recovery_(params.recovery) {
   if (NA != Eigen::Dynamic && na_[0] != na_[1]) throw ModelError("solver: arms differ in length");
   const Scalar k = Scalar(params_.task.gain), dt = Scalar(params_.dt);
   gain_fixed_ = params_.integration.law_gain(k, dt / Scalar(params_.integration.substeps));
@@ -313,6 +330,8 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
   task_.orientation_weight = Scalar(params_.task.orientation_weight);
   task_.gamma = Scalar(params_.task.gamma);
   qb_.setZero(nb_);
+  last_qb_.setZero(nb_);
+  last_good_.setZero(n_);
   q1_.setZero(na_[0]);
   q2_.setZero(na_[1]);
   for (JointVector* v : {&u_, &rate_, &theta_start_, &lo_, &hi_, &correction_}) v->setZero(n_);
@@ -338,6 +357,9 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::reset(const ArmVe
   theta_dot_c_.setZero();
   integrator_.restart();
   substeps_.restart();
+  recovery_.reset();
+  have_last_ = false;
+  have_good_ = false;
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -605,32 +627,9 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::shape(Output& out
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const Input& in,
-                                                                          Output& out) noexcept {
-  Diagnostics& d = out.diagnostics;
-  d = Diagnostics{};
-  if (out.command_position.size() != n_ || out.command_velocity.size() != n_ ||
-      out.ik_position.size() != n_ || out.ik_velocity.size() != n_) {
-    // An Output of the wrong size cannot be written without allocating; the solver stops all
-    // the same, as for any rejected input.
-    stop();
-    d.flags.bad_input = true;
-    d.input_fault = InputFault::OutputSize;
-    out.status = StepStatus::RejectedInput;
-    return out.status;
-  }
-  if (const InputFault fault = check_input(in); fault != InputFault::None) {
-    return reject(out, fault);
-  }
+void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const Input& in,
+                                                                         Diagnostics& d) {
   const Scalar dt = Scalar(params_.dt);
-  theta_start_ = theta_;
-  // 1. The tasks at the period's start: the step's diagnostics, and the sub-steps they ask for.
-  prepare(theta_, Scalar(0), in, d.flags);
-  if (!detail::all_finite(task_.eps) || !detail::all_finite(task_.lambda)) {
-    // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
-    // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
-    return reject(out, InputFault::ErrorOverflow);
-  }
   int m = params_.integration.substeps;
   StepFlags first;
   solve(theta_, dt / Scalar(m), gain_fixed_, in, true, rate_, first);
@@ -658,7 +657,7 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
   d.saturated = saturation_report_.saturated;
   d.task_scale = saturation_report_.scale;
   d.substeps = m;
-  // 2. Integration over the period's sub-steps; later evaluations add their flags.
+  // Integration over the period's sub-steps; later evaluations add their flags.
   const Scalar h = dt / Scalar(m);
   auto f = [&](const JointVector& theta, Scalar tau, JointVector& rate) {
     evaluate(theta, tau, h, k, in, rate, d.flags);
@@ -668,9 +667,107 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
     if (s > 0) f(theta_, tau, rate_);
     integrator_.advance(theta_, tau, h, rate_, f, limits_, d.flags);
   }
+}
+
+template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
+          template <int, typename> class Integration>
+void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(Diagnostics& d) {
+  const Scalar dt = Scalar(params_.dt);
+  d.flags.retreating = true;
+  d.e1 = task_.e1;
+  d.e2 = task_.e2;
+  d.e12 = task_.e12;
+  d.eps = task_.eps;
+  d.lambda = task_.lambda;
+  d.cost = task_.cost;
+  d.substeps = 1;
+  secondary_.retreat(theta_, have_good_ ? last_good_ : secondary_.posture(),
+                     Scalar(params_.recovery.retreat_gain), rate_);
+  // Position limits per joint, then one scaling to the speed limits: the direction is kept.
+  limits_.clamp_rate(theta_, dt, rate_, d.flags);
+  limits_.step(theta_, dt, rate_, lo_);
+  // The multistep history does not hold across the retreat.
+  integrator_.restart();
+}
+
+template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
+          template <int, typename> class Integration>
+bool DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::still(const Input& in) {
+  // Still: no torso rate, no reference twist, and positions and rotations as in the last period
+  // to 1e-9 (m, rad, rotation-matrix entries).
+  const Scalar tol = Scalar(1e-9);
+  bool held = have_last_;
+  if (nb_ > 0) {
+    held = held && !(in.torso_velocity.cwiseAbs().maxCoeff() > tol) &&
+           !((in.torso_position - last_qb_).cwiseAbs().maxCoeff() > tol);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const Reference& r = in.reference[k];
+    const Reference& l = last_ref_[k];
+    held = held && !(r.linear_velocity.cwiseAbs().maxCoeff() > tol) &&
+           !(r.angular_velocity.cwiseAbs().maxCoeff() > tol) &&
+           !((r.position - l.position).cwiseAbs().maxCoeff() > tol) &&
+           !((r.rotation - l.rotation).cwiseAbs().maxCoeff() > tol);
+  }
+  last_qb_ = in.torso_position;
+  last_ref_ = in.reference;
+  have_last_ = true;
+  return held;
+}
+
+template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
+          template <int, typename> class Integration>
+StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const Input& in,
+                                                                          Output& out) noexcept {
+  Diagnostics& d = out.diagnostics;
+  d = Diagnostics{};
+  if (out.command_position.size() != n_ || out.command_velocity.size() != n_ ||
+      out.ik_position.size() != n_ || out.ik_velocity.size() != n_) {
+    // An Output of the wrong size cannot be written without allocating; the solver stops all
+    // the same, as for any rejected input.
+    stop();
+    d.flags.bad_input = true;
+    d.input_fault = InputFault::OutputSize;
+    out.status = StepStatus::RejectedInput;
+    return out.status;
+  }
+  if (const InputFault fault = check_input(in); fault != InputFault::None) {
+    return reject(out, fault);
+  }
+  const Scalar dt = Scalar(params_.dt);
+  theta_start_ = theta_;
+  // 1. The tasks at the period's start: the step's diagnostics, and the sub-steps they ask for.
+  prepare(theta_, Scalar(0), in, d.flags);
+  if (!detail::all_finite(task_.eps) || !detail::all_finite(task_.lambda)) {
+    // Errors too large for their weighted norms (or gamma times them) to be finite: only inputs
+    // and parameters far beyond any robot's scale get here. Nothing integrated, as for a NaN.
+    return reject(out, InputFault::ErrorOverflow);
+  }
+  const Scalar eps_start = task_.max_error();
+  // 2. The period's motion: the law integrated over its sub-steps, or the retreat out of a limit
+  // trap while one lasts.
+  if (recovery_.retreating()) {
+    retreat(d);
+  } else {
+    integrate(in, d);
+  }
   // 3. The shaper and the command's limits.
   shape(out, d.flags);
+  // 4. A stall against a limit, with the inputs still, starts a retreat from the next period on.
+  const bool held = still(in);
+  Scalar gap = 0;
+  if (recovery_.retreating()) {
+    gap =
+        secondary_.retreat(theta_, have_good_ ? last_good_ : secondary_.posture(), Scalar(0), lo_);
+  } else if (!(eps_start > Scalar(params_.recovery.stall_error)) && !d.flags.position_limited &&
+             !d.flags.velocity_limited) {
+    last_good_ = theta_start_;
+    have_good_ = true;
+  }
+  recovery_.update(held, eps_start, d.flags.position_limited,
+                   gap <= Scalar(params_.recovery.retreat_tolerance), dt);
   const bool degraded = d.flags.orientation_singular || d.flags.numerical_failure ||
+                        d.flags.retreating ||
                         (d.flags.damped && d.eps.maxCoeff() > Scalar(params_.degraded_error));
   if (degraded) {
     out.status = StepStatus::Degraded;

@@ -53,6 +53,9 @@ struct StepFlags {
   bool orientation_singular = false;  ///< Euler ZYX at pitch = +-pi/2 (orientation rows dropped)
   bool numerical_failure = false;     ///< a non-finite rate was replaced by zero
   bool bad_input = false;             ///< the input was rejected (see StepStatus::RejectedInput)
+  /// The arm retreats toward the posture target out of a limit trap (RecoveryParams); the task
+  /// waits meanwhile (StepStatus::Degraded).
+  bool retreating = false;
 };
 
 /// What step() refused (StepStatus::RejectedInput), or what solve_static() found wrong in its

@@ -27,6 +27,7 @@ from ._eacik import (
     JointType,
     Kinematics,
     LimitParams,
+    RecoveryParams,
     Method,
     Mimic,
     Model,

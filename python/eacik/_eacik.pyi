@@ -130,6 +130,16 @@ class LimitParams:
     saturate_in_solve: bool
     def __init__(self) -> None: ...
 
+class RecoveryParams:
+    enabled: bool
+    stall_time: float
+    stall_error: float
+    progress: float
+    retreat_gain: float
+    retreat_tolerance: float
+    retreat_time: float
+    def __init__(self) -> None: ...
+
 class IntegrationParams:
     scheme: Integrator
     substeps: int
@@ -158,6 +168,7 @@ class SolverParams:
     znn: ZnnParams
     dls: DlsParams
     limits: LimitParams
+    recovery: RecoveryParams
     integration: IntegrationParams
     shaper: ShaperParams
     @overload
@@ -267,6 +278,7 @@ class StepFlags:
     orientation_singular: bool
     numerical_failure: bool
     bad_input: bool
+    retreating: bool
 
 class Diagnostics:
     e1: F64

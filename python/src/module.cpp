@@ -316,6 +316,22 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::LimitParams, saturate_in_solve,
                    "limits inside the solve; False: clamped afterwards, as in the paper")
       .def("__repr__", repr("LimitParams", {"max_joint_speed", "saturate_in_solve"}));
+  py::class_<eacik::RecoveryParams>(m, "RecoveryParams",
+                                    "The retreat out of limit traps (SolverParams.recovery).")
+      .def(py::init<>())
+      .EACIK_FIELD(eacik::RecoveryParams, enabled, "retreat from limit traps")
+      .EACIK_FIELD(eacik::RecoveryParams, stall_time,
+                   "stalled this long with a joint held at a position limit [s]")
+      .EACIK_FIELD(eacik::RecoveryParams, stall_error, "a stall needs max eps above this [w]")
+      .EACIK_FIELD(eacik::RecoveryParams, progress,
+                   "a fall of the error by this fraction is progress")
+      .EACIK_FIELD(eacik::RecoveryParams, retreat_gain, "joint-space gain toward the posture [1/s]")
+      .EACIK_FIELD(eacik::RecoveryParams, retreat_tolerance,
+                   "the retreat ends with every joint this close to the posture [rad] or [m]")
+      .EACIK_FIELD(eacik::RecoveryParams, retreat_time, "... or after this long [s]")
+      .def("__repr__",
+           repr("RecoveryParams", {"enabled", "stall_time", "stall_error", "progress",
+                                   "retreat_gain", "retreat_tolerance", "retreat_time"}));
   py::class_<eacik::IntegrationParams>(m, "IntegrationParams",
                                        "Integrator and sub-steps (SolverParams.integration).")
       .def(py::init<>())
@@ -371,11 +387,12 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::SolverParams, znn, "ZnnParams")
       .EACIK_FIELD(eacik::SolverParams, dls, "DlsParams")
       .EACIK_FIELD(eacik::SolverParams, limits, "LimitParams")
+      .EACIK_FIELD(eacik::SolverParams, recovery, "RecoveryParams")
       .EACIK_FIELD(eacik::SolverParams, integration, "IntegrationParams")
       .EACIK_FIELD(eacik::SolverParams, shaper, "ShaperParams")
       .def("__repr__",
            repr("SolverParams", {"dt", "degraded_error", "input_limit", "task", "secondary", "eac",
-                                 "znn", "dls", "limits", "integration", "shaper"}));
+                                 "znn", "dls", "limits", "recovery", "integration", "shaper"}));
 #undef EACIK_FIELD
 }
 
@@ -641,6 +658,7 @@ void bind_step_types(py::module_& m) {
       .def_readonly("orientation_singular", &eacik::StepFlags::orientation_singular)
       .def_readonly("numerical_failure", &eacik::StepFlags::numerical_failure)
       .def_readonly("bad_input", &eacik::StepFlags::bad_input)
+      .def_readonly("retreating", &eacik::StepFlags::retreating)
       .def("__repr__", [](const eacik::StepFlags& f) {
         std::string s = "StepFlags(";
         const std::pair<const char*, bool> v[] = {{"velocity_limited", f.velocity_limited},
@@ -649,7 +667,8 @@ void bind_step_types(py::module_& m) {
                                                   {"damped", f.damped},
                                                   {"orientation_singular", f.orientation_singular},
                                                   {"numerical_failure", f.numerical_failure},
-                                                  {"bad_input", f.bad_input}};
+                                                  {"bad_input", f.bad_input},
+                                                  {"retreating", f.retreating}};
         bool first = true;
         for (const auto& [name, on] : v) {
           if (!on) continue;

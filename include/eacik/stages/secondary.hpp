@@ -168,6 +168,18 @@ class SecondaryStage {
     }
   }
 
+  /// The retreat of a limit trap (recovery.hpp): rate = gain (target - theta) in joint space, a
+  /// continuous joint toward the nearest turn of its target; returns max |target - theta| [rad] or
+  /// [m].
+  Scalar retreat(const JointVector& theta, const JointVector& target, Scalar gain,
+                 JointVector& rate) const {
+    rate = target - theta;
+    for (int i : continuous_) rate[i] = wrap_angle(rate[i]);
+    const Scalar gap = rate.size() == 0 ? Scalar(0) : rate.cwiseAbs().maxCoeff();
+    rate *= gain;
+    return gap;
+  }
+
   /// Arm k's part of a joint vector (compile-time sized when NA is).
   template <typename Vec>
   auto arm(Vec& v, int k) const {
