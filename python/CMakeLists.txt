@@ -45,4 +45,11 @@ if(EACIK_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;EACIK_PYTHON_REFERENCE=$<TARGET_FILE:eacik_python_reference>;EACIK_MODEL_DIR=${EACIK_MODEL_DIR}"
     SKIP_RETURN_CODE 77
     TIMEOUT 300)
+  # cmake --install into a scratch prefix, then the package imported from there alone (-P: not
+  # from the working directory) builds a solver and steps it.
+  set(_prefix ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  set(_check "import sys, eacik, numpy as np; p = '${_prefix}/${EACIK_PYTHON_INSTALL_DIR}'; assert eacik.__file__.startswith(p), eacik.__file__; m = eacik.load_urdf('${EACIK_MODEL_DIR}/humanoid_upper_body_22dof.urdf'); ik = eacik.EacIk(m, eacik.make_dual_arm_topology(m, 'base_link', 'left_tool', 'right_tool')); o = ik.step(np.zeros(3), np.zeros(3), np.eye(4), np.eye(4)); assert np.isfinite(o.command_position).all(); print('installed eacik at', p)")
+  add_test(NAME python_installed
+           COMMAND sh -c "rm -rf '${_prefix}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${_prefix}' > /dev/null && PYTHONPATH='${_prefix}/${EACIK_PYTHON_INSTALL_DIR}' PYTHONDONTWRITEBYTECODE=1 '${Python3_EXECUTABLE}' -P -c \"${_check}\"")
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 120)
 endif()

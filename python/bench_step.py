@@ -6,7 +6,7 @@ EAC-IK (recommended parameters, run-time sizes) along the first --steps periods 
 path, references precomputed, from the static solve at t = 0. The C++ loop is
 eacik_python_reference --bench (built with EACIK_BUILD_TESTS), the loop that Solver.run() wraps.
 Per step: run(), and the Python loop of step() in its three forms; the overhead of a form is its
-time per step less the C++ loop's.
+time per step less the C++ loop's, both taken in the same round (rounds interleave all of them).
 """
 
 import argparse
@@ -70,23 +70,36 @@ def step_io():
         ik.step(inp, out)
 
 
-def median_per_step(fn):
-    times = []
-    for _ in range(args.repeats):
-        ik.reset(first.q_left, first.q_right)
-        t0 = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - t0) / T)
-    return float(np.median(times))
+def per_step(fn):
+    ik.reset(first.q_left, first.q_right)
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) / T
+
+
+def cpp_per_step():
+    out = subprocess.run([str(args.reference), "--bench", str(urdf), str(T), "3"], check=True,
+                         capture_output=True, text=True).stdout
+    return float(out)
 
 
 if not args.reference.exists():
     sys.exit(f"{args.reference} not found: build the target eacik_python_reference")
-cpp = float(subprocess.run([str(args.reference), "--bench", str(urdf), str(T), str(args.repeats)],
-                           check=True, capture_output=True, text=True).stdout)
-print(f"EAC-IK, Section 4 path, {T} steps, median of {args.repeats} runs, per step:")
-print(f"  C++ loop                                   {cpp * 1e6:8.2f} us")
-for name, fn in (("run() (C++ loop inside)", run_form), ("step(arrays) -> new Output", step_new),
-                 ("step(PoseReference, out=Output)", step_out), ("step(Input, Output), fields set", step_io)):
-    t = median_per_step(fn)
-    print(f"  {name:42s} {t * 1e6:8.2f} us   overhead {(t - cpp) * 1e6:+6.2f} us ({(t / cpp - 1) * 100:+5.1f} %)")
+forms = (("run() (C++ loop inside)", run_form), ("step(arrays) -> new Output", step_new),
+         ("step(PoseReference, out=Output)", step_out), ("step(Input, Output), fields set", step_io))
+# Interleaved: each round times the C++ loop (a median of 3 in its own process) and every Python
+# form once, so that a drift of the machine's speed hits all of them alike; medians over rounds,
+# and the median of the per-round differences for the overheads.
+cpp, times = [], {name: [] for name, _ in forms}
+for _ in range(args.repeats):
+    cpp.append(cpp_per_step())
+    for name, fn in forms:
+        times[name].append(per_step(fn))
+cpp = np.array(cpp)
+print(f"EAC-IK, Section 4 path, {T} steps, {args.repeats} interleaved rounds, medians per step:")
+print(f"  C++ loop                                   {np.median(cpp) * 1e6:8.2f} us")
+for name, _ in forms:
+    t = np.array(times[name])
+    d = np.median(t - cpp)
+    r = np.median(t / cpp - 1)
+    print(f"  {name:42s} {np.median(t) * 1e6:8.2f} us   overhead {d * 1e6:+6.2f} us ({r * 100:+5.1f} %)")
