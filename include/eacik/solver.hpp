@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -143,8 +144,10 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // The period's integration, by the law (sub-steps, limits inside the solve): the step's
   // diagnostics and flags.
   void integrate(const Input& in, Diagnostics& d);
-  // The period as a retreat out of a limit trap: theta toward the posture, inside the limits.
-  void retreat(Diagnostics& d);
+  // The period as a retreat out of a limit trap: theta toward the last configuration that tracked
+  // (the posture target before there is one), inside the limits; returns the distance left, max
+  // over joints [rad] or [m].
+  Scalar retreat(Diagnostics& d);
   // Whether the references and the torso held still since the last period (and remember them).
   bool still(const Input& in);
   void shape(Output& out, StepFlags& flags);
@@ -646,12 +649,6 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const I
   d.flags.task_scaled = first.task_scaled;
   d.flags.damped = first.damped;
   d.flags.numerical_failure = first.numerical_failure;
-  d.e1 = task_.e1;
-  d.e2 = task_.e2;
-  d.e12 = task_.e12;
-  d.eps = task_.eps;
-  d.lambda = task_.lambda;
-  d.cost = task_.cost;
   d.min_eigenvalue = law_report_.min_eigenvalue;
   d.damping = law_report_.damping;
   d.saturated = saturation_report_.saturated;
@@ -671,23 +668,21 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const I
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(Diagnostics& d) {
+Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(Diagnostics& d) {
   const Scalar dt = Scalar(params_.dt);
   d.flags.retreating = true;
-  d.e1 = task_.e1;
-  d.e2 = task_.e2;
-  d.e12 = task_.e12;
-  d.eps = task_.eps;
-  d.lambda = task_.lambda;
-  d.cost = task_.cost;
   d.substeps = 1;
-  secondary_.retreat(theta_, have_good_ ? last_good_ : secondary_.posture(),
-                     Scalar(params_.recovery.retreat_gain), rate_);
+  // The last configuration that tracked, or the posture target before there is one.
+  const JointVector& target = have_good_ ? last_good_ : secondary_.posture();
+  secondary_.offset(theta_, target, rate_);
+  rate_ *= Scalar(params_.recovery.retreat_gain);
   // Position limits per joint, then one scaling to the speed limits: the direction is kept.
   limits_.clamp_rate(theta_, dt, rate_, d.flags);
   limits_.step(theta_, dt, rate_, lo_);
   // The multistep history does not hold across the retreat.
   integrator_.restart();
+  secondary_.offset(theta_, target, lo_);
+  return n_ == 0 ? Scalar(0) : lo_.cwiseAbs().maxCoeff();
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -744,28 +739,33 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
     return reject(out, InputFault::ErrorOverflow);
   }
   const Scalar eps_start = task_.max_error();
+  d.e1 = task_.e1;
+  d.e2 = task_.e2;
+  d.e12 = task_.e12;
+  d.eps = task_.eps;
+  d.lambda = task_.lambda;
+  d.cost = task_.cost;
   // 2. The period's motion: the law integrated over its sub-steps, or the retreat out of a limit
-  // trap while one lasts.
+  // trap while one lasts (gap: the distance it has left).
+  Scalar gap = std::numeric_limits<Scalar>::infinity();
   if (recovery_.retreating()) {
-    retreat(d);
+    gap = retreat(d);
   } else {
     integrate(in, d);
   }
   // 3. The shaper and the command's limits.
   shape(out, d.flags);
   // 4. A stall against a limit, with the inputs still, starts a retreat from the next period on.
-  const bool held = still(in);
-  Scalar gap = 0;
-  if (recovery_.retreating()) {
-    gap =
-        secondary_.retreat(theta_, have_good_ ? last_good_ : secondary_.posture(), Scalar(0), lo_);
-  } else if (!(eps_start > Scalar(params_.recovery.stall_error)) && !d.flags.position_limited &&
-             !d.flags.velocity_limited) {
-    last_good_ = theta_start_;
-    have_good_ = true;
+  if (params_.recovery.enabled) {
+    const bool at_rest = still(in);
+    if (!d.flags.retreating && !(eps_start > Scalar(params_.recovery.stall_error)) &&
+        !d.flags.position_limited && !d.flags.velocity_limited) {
+      last_good_ = theta_start_;
+      have_good_ = true;
+    }
+    recovery_.update(at_rest, eps_start, d.flags.position_limited,
+                     gap <= Scalar(params_.recovery.retreat_tolerance), dt);
   }
-  recovery_.update(held, eps_start, d.flags.position_limited,
-                   gap <= Scalar(params_.recovery.retreat_tolerance), dt);
   const bool degraded = d.flags.orientation_singular || d.flags.numerical_failure ||
                         d.flags.retreating ||
                         (d.flags.damped && d.eps.maxCoeff() > Scalar(params_.degraded_error));

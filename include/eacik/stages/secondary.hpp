@@ -129,9 +129,8 @@ class SecondaryStage {
       // would move the hands.
       z_.setZero();
       if (params_.posture_gain > 0) {
-        z_ = posture_ - theta;
         // A continuous joint goes to the nearest turn of its target, not back through every turn.
-        for (int i : continuous_) z_[i] = wrap_angle(z_[i]);
+        offset(theta, posture_, z_);
         z_ = Scalar(params_.posture_gain) * posture_weight_.cwiseProduct(z_);
       }
       if (params_.limit_avoidance_gain > 0) {
@@ -168,16 +167,11 @@ class SecondaryStage {
     }
   }
 
-  /// The retreat of a limit trap (recovery.hpp): rate = gain (target - theta) in joint space, a
-  /// continuous joint toward the nearest turn of its target; returns max |target - theta| [rad] or
-  /// [m].
-  Scalar retreat(const JointVector& theta, const JointVector& target, Scalar gain,
-                 JointVector& rate) const {
-    rate = target - theta;
-    for (int i : continuous_) rate[i] = wrap_angle(rate[i]);
-    const Scalar gap = rate.size() == 0 ? Scalar(0) : rate.cwiseAbs().maxCoeff();
-    rate *= gain;
-    return gap;
+  /// v = target - theta, a continuous joint toward the nearest turn of its target (the retreat out
+  /// of a limit trap, recovery.hpp) [rad] or [m].
+  void offset(const JointVector& theta, const JointVector& target, JointVector& v) const {
+    v = target - theta;
+    for (int i : continuous_) v[i] = wrap_angle(v[i]);
   }
 
   /// Arm k's part of a joint vector (compile-time sized when NA is).
