@@ -8,6 +8,12 @@ target_link_libraries(_eacik PRIVATE eacik eacik_paper eacik_warnings)
 set_target_properties(_eacik PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${EACIK_PYTHON_PACKAGE_DIR}
                                         CXX_EXTENSIONS OFF CXX_VISIBILITY_PRESET hidden
                                         VISIBILITY_INLINES_HIDDEN ON)
+# libeacik's symbols kept local to the module: else every call between the solver's functions
+# goes through the PLT, as if another library could replace them (a step about 5 % slower than
+# the same code in an executable).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  target_link_options(_eacik PRIVATE -Wl,--exclude-libs,ALL)
+endif()
 
 set(EACIK_PYTHON_FILES eacik/__init__.py eacik/_eacik.pyi eacik/py.typed)
 set(_copied)

@@ -5,8 +5,11 @@
 EAC-IK (recommended parameters, run-time sizes) along the first --steps periods of the Section 4
 path, references precomputed, from the static solve at t = 0. The C++ loop is
 eacik_python_reference --bench (built with EACIK_BUILD_TESTS), the loop that Solver.run() wraps.
-Per step: run(), and the Python loop of step() in its three forms; the overhead of a form is its
-time per step less the C++ loop's, both taken in the same round (rounds interleave all of them).
+Per step: run() (new result arrays, or out= an earlier result), and the Python loop of step() in
+its three forms; the overhead of a form is its time per step less that of the C++ run made just
+before it (pairs of runs milliseconds apart). run() is paired with the C++ loop that keeps every
+period's outputs in the layout of run()'s arrays (allocated once), and also shown against the bare
+loop, which keeps nothing.
 """
 
 import argparse
@@ -51,6 +54,13 @@ def run_form():
     ik.run(**path)
 
 
+reused = ik.run(**path)
+
+
+def run_into():
+    ik.run(**path, out=reused)
+
+
 def step_new():
     for i in range(T):
         ik.step(tp[i], tv[i], poses[0][i], poses[1][i], twists[0][i], twists[1][i])
@@ -77,29 +87,56 @@ def per_step(fn):
     return (time.perf_counter() - t0) / T
 
 
-def cpp_per_step():
-    out = subprocess.run([str(args.reference), "--bench", str(urdf), str(T), "3"], check=True,
-                         capture_output=True, text=True).stdout
-    return float(out)
+class CppLoop:
+    """The C++ loop in a process of its own, one run per request, each printed at once."""
+
+    def __init__(self):
+        self.proc = subprocess.Popen([str(args.reference), "--bench", str(urdf), str(T), "0"],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+
+    def per_step(self, keep=False):
+        self.proc.stdin.write("keep\n" if keep else "\n")
+        self.proc.stdin.flush()
+        return float(self.proc.stdout.readline())
+
+    def close(self):
+        self.proc.stdin.close()
+        self.proc.wait()
 
 
 if not args.reference.exists():
     sys.exit(f"{args.reference} not found: build the target eacik_python_reference")
-forms = (("run() (C++ loop inside)", run_form), ("step(arrays) -> new Output", step_new),
+forms = (("run() (C++ loop inside), new arrays", run_form), ("run(out=) into an earlier result", run_into),
+         ("step(arrays) -> new Output", step_new),
          ("step(PoseReference, out=Output)", step_out), ("step(Input, Output), fields set", step_io))
-# Interleaved: each round times the C++ loop (a median of 3 in its own process) and every Python
-# form once, so that a drift of the machine's speed hits all of them alike; medians over rounds,
-# and the median of the per-round differences for the overheads.
-cpp, times = [], {name: [] for name, _ in forms}
+# Paired: every Python run is preceded by a C++ run of the same path, milliseconds before it, so
+# that a drift of the machine's speed (up to 2x within seconds on this VM) hits both alike. Medians
+# of the Python times, of the C++ times, and of the pairs' differences and ratios.
+cpp_loop = CppLoop()
+cpp, cpp_keep, pairs, bare = [], [], {name: [] for name, _ in forms}, {name: [] for name, _ in forms}
 for _ in range(args.repeats):
-    cpp.append(cpp_per_step())
     for name, fn in forms:
-        times[name].append(per_step(fn))
-cpp = np.array(cpp)
-print(f"EAC-IK, Section 4 path, {T} steps, {args.repeats} interleaved rounds, medians per step:")
+        keeps = name.startswith("run")
+        c = cpp_loop.per_step(keep=keeps)
+        (cpp_keep if keeps else cpp).append(c)
+        t = per_step(fn)
+        pairs[name].append((t, c))
+        if keeps:  # run() against the bare loop too, for the cost of keeping the outputs
+            bare[name].append((t, cpp_loop.per_step()))
+cpp_loop.close()
+print(f"EAC-IK, Section 4 path, {T} steps, {args.repeats} rounds of paired runs, medians per step:")
 print(f"  C++ loop                                   {np.median(cpp) * 1e6:8.2f} us")
+print(f"  C++ loop keeping the outputs as run() does {np.median(cpp_keep) * 1e6:8.2f} us")
+
+
+def show(name, p, against):
+    t, c = np.array(p).T
+    print(f"  {name:42s} {np.median(t) * 1e6:8.2f} us   overhead {np.median(t - c) * 1e6:+6.2f} us "
+          f"({np.median(t / c - 1) * 100:+5.1f} %) over the {against}")
+
+
 for name, _ in forms:
-    t = np.array(times[name])
-    d = np.median(t - cpp)
-    r = np.median(t / cpp - 1)
-    print(f"  {name:42s} {np.median(t) * 1e6:8.2f} us   overhead {d * 1e6:+6.2f} us ({r * 100:+5.1f} %)")
+    show(name, pairs[name], "loop keeping the outputs" if name.startswith("run") else "C++ loop")
+for name, _ in forms:
+    if bare[name]:
+        show(name, bare[name], "bare C++ loop")

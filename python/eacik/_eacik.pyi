@@ -8,8 +8,8 @@ import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
-"""Any real array: float64 C-contiguous arrays are read in place; float32, integer, strided
-arrays and sequences are converted to float64. Other dtypes raise TypeError."""
+"""Any real array: float64 arrays (strided views too) are read in place; float32, integer arrays
+and sequences are converted to float64. Other dtypes raise TypeError."""
 Pose = Union[ArrayLike, Tuple[ArrayLike, ArrayLike], "PoseReference"]
 """A 4x4 homogeneous matrix, a (position (3,), rotation (3, 3)) pair or a PoseReference."""
 Twist = Union[ArrayLike, Tuple[ArrayLike, ArrayLike], None]
@@ -386,7 +386,8 @@ class Solver:
             left_rotation: ArrayLike, right_position: ArrayLike, right_rotation: ArrayLike,
             left_linear_velocity: Optional[ArrayLike] = None, left_angular_velocity: Optional[ArrayLike] = None,
             right_linear_velocity: Optional[ArrayLike] = None,
-            right_angular_velocity: Optional[ArrayLike] = None) -> RunResult: ...
+            right_angular_velocity: Optional[ArrayLike] = None,
+            out: Optional[RunResult] = None) -> RunResult: ...
     def reset(self, q_left: ArrayLike, q_right: ArrayLike) -> None: ...
     def set_posture(self, posture: ArrayLike) -> None: ...
     def solve_static(self, torso_position: ArrayLike, left: Pose, right: Pose, q_left: ArrayLike,

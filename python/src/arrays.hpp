@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <cstring>
 #include <initializer_list>
 #include <string>
 
@@ -73,16 +74,65 @@ inline Array read(py::handle obj, std::initializer_list<ssize_t> shape, const ch
   return a;
 }
 
-/// Copies obj, of shape (n,), into v (already of size n).
+/// obj's array header when obj is a NumPy array of native float64 with `ndim` dimensions (any
+/// strides), else nullptr. The fast path of the reads below: in a control loop the inputs are
+/// such arrays, and NumPy's conversion (PyArray_FromAny), though a no-op for them, costs about
+/// 0.2 us per array.
+inline const py::detail::PyArray_Proxy* float64_array(py::handle obj, int ndim) {
+  if (!py::detail::npy_api::get().PyArray_Check_(obj.ptr())) return nullptr;
+  const py::detail::PyArray_Proxy* a = py::detail::array_proxy(obj.ptr());
+  if (a->nd != ndim) return nullptr;
+  const py::detail::PyArrayDescr_Proxy* d = py::detail::array_descriptor_proxy(a->descr);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  constexpr char kSwapped = '<';
+#else
+  constexpr char kSwapped = '>';
+#endif
+  if (d->type_num != py::detail::npy_api::NPY_DOUBLE_ || d->byteorder == kSwapped) return nullptr;
+  return a;
+}
+
+/// Element (i, j) of a float64 array header, through its strides (memcpy: the data of a NumPy
+/// view need not be aligned).
+inline double element(const py::detail::PyArray_Proxy* a, ssize_t i, ssize_t j = 0) {
+  double x;
+  std::memcpy(&x, a->data + i * a->strides[0] + (a->nd > 1 ? j * a->strides[1] : 0), sizeof x);
+  return x;
+}
+
+/// "what part" ("left position"), or `what` alone; built only where a message needs it.
+inline std::string name(const char* what, const char* part) {
+  return part ? std::string(what) + " " + part : std::string(what);
+}
+
+/// Copies obj, of shape (n,), into v (already of size n); `what` (and `part`) name it in errors.
 template <typename Vector>
-void read_vector(py::handle obj, Vector& v, const char* what) {
-  const Array a = read(obj, {static_cast<ssize_t>(v.size())}, what);
+void read_vector(py::handle obj, Vector& v, const char* what, const char* part = nullptr) {
+  const auto n = static_cast<ssize_t>(v.size());
+  if (const auto* a = float64_array(obj, 1); a && a->dimensions[0] == n) {
+    for (ssize_t i = 0; i < n; ++i) v[i] = element(a, i);
+    return;
+  }
+  const Array a = read(obj, {n}, name(what, part).c_str());
   v = Eigen::Map<const Eigen::VectorXd>(a.data(), v.size());
 }
 
 /// Copies a row-major (3, 3) block at p into R.
 inline void read_rotation(const double* p, Eigen::Matrix3d& R) {
   R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p);
+}
+
+/// Copies obj, of shape (3, 3), into R.
+inline void read_rotation(py::handle obj, Eigen::Matrix3d& R, const char* what,
+                          const char* part = nullptr) {
+  if (const auto* a = float64_array(obj, 2); a && a->dimensions[0] == 3 && a->dimensions[1] == 3) {
+    for (ssize_t i = 0; i < 3; ++i) {
+      for (ssize_t j = 0; j < 3; ++j) R(i, j) = element(a, i, j);
+    }
+    return;
+  }
+  const Array a = read(obj, {3, 3}, name(what, part).c_str());
+  read_rotation(a.data(), R);
 }
 
 /// Marks a NumPy array read-only.

@@ -7,7 +7,11 @@
 #include <eacik/eacik.hpp>
 #include <eacik/paper.hpp>
 
+#include <sys/mman.h>
+#include <unistd.h>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -40,22 +44,23 @@ int arm_index(int arm) {
 enum class Orientation { RotationVector, EulerZYX };
 
 void read_twist(py::handle twist, Reference& ref, const char* what) {
-  const std::string name = std::string(what) + " twist";
-  if (py::isinstance<py::tuple>(twist) || py::isinstance<py::list>(twist)) {
-    const py::sequence s = py::reinterpret_borrow<py::sequence>(twist);
-    if (s.size() != 2) {
+  if (PyTuple_Check(twist.ptr()) || PyList_Check(twist.ptr())) {
+    const Py_ssize_t size = PySequence_Fast_GET_SIZE(twist.ptr());
+    if (size != 2) {
       throw py::value_error(
-          name +
+          name(what, "twist") +
           ": expected a (6,) array or a (linear (3,), angular (3,)) pair, got a sequence of " +
-          std::to_string(s.size()));
+          std::to_string(size));
     }
-    read_vector(s[0], ref.linear_velocity, (name + " linear velocity").c_str());
-    read_vector(s[1], ref.angular_velocity, (name + " angular velocity").c_str());
+    PyObject** item = PySequence_Fast_ITEMS(twist.ptr());
+    read_vector(item[0], ref.linear_velocity, what, "twist linear velocity");
+    read_vector(item[1], ref.angular_velocity, what, "twist angular velocity");
     return;
   }
-  const Array a = read(twist, {6}, name.c_str());
-  ref.linear_velocity = Eigen::Map<const Eigen::Vector3d>(a.data());
-  ref.angular_velocity = Eigen::Map<const Eigen::Vector3d>(a.data() + 3);
+  Eigen::Matrix<double, 6, 1> v;
+  read_vector(twist, v, what, "twist");
+  ref.linear_velocity = v.head<3>();
+  ref.angular_velocity = v.tail<3>();
 }
 
 void read_pose(py::handle pose, py::handle twist, Reference& ref, const char* what) {
@@ -67,41 +72,44 @@ void read_pose(py::handle pose, py::handle twist, Reference& ref, const char* wh
     ref = pose.cast<const Reference&>();
     return;
   }
-  if (py::isinstance<py::tuple>(pose) || py::isinstance<py::list>(pose)) {
-    const py::sequence s = py::reinterpret_borrow<py::sequence>(pose);
-    if (s.size() == 2) {
-      read_vector(s[0], ref.position, (std::string(what) + " position").c_str());
-      const Array R = read(s[1], {3, 3}, (std::string(what) + " rotation").c_str());
-      read_rotation(R.data(), ref.rotation);
-      if (twist.is_none()) {
-        ref.linear_velocity.setZero();
-        ref.angular_velocity.setZero();
-      } else {
-        read_twist(twist, ref, what);
-      }
-      return;
+  const auto set_twist = [&] {
+    if (twist.is_none()) {
+      ref.linear_velocity.setZero();
+      ref.angular_velocity.setZero();
+    } else {
+      read_twist(twist, ref, what);
     }
+  };
+  if ((PyTuple_Check(pose.ptr()) || PyList_Check(pose.ptr())) &&
+      PySequence_Fast_GET_SIZE(pose.ptr()) == 2) {
+    PyObject** item = PySequence_Fast_ITEMS(pose.ptr());
+    read_vector(item[0], ref.position, what, "position");
+    read_rotation(item[1], ref.rotation, what, "rotation");
+    set_twist();
+    return;
   }
-  const Array T = as_real(pose, what);
-  if (!(T.ndim() == 2 && T.shape(0) == 4 && T.shape(1) == 4)) {
+  const auto* fast = float64_array(pose, 2);
+  Array converted;
+  if (!fast) converted = as_real(pose, what);
+  const ssize_t* shape = fast ? fast->dimensions : converted.shape();
+  const int ndim = fast ? fast->nd : static_cast<int>(converted.ndim());
+  if (!(ndim == 2 && shape[0] == 4 && shape[1] == 4)) {
     throw py::value_error(
         std::string(what) +
         ": expected a 4x4 matrix (shape (4, 4)), a (position (3,), rotation (3, 3)) "
         "pair or a PoseReference, got shape " +
-        shape_text(T.shape(), T.ndim()));
+        shape_text(shape, ndim));
   }
-  const double* p = T.data();
-  if (!(p[12] == 0.0 && p[13] == 0.0 && p[14] == 0.0 && p[15] == 1.0)) {
+  double T[4][4];
+  for (ssize_t i = 0; i < 4; ++i) {
+    for (ssize_t j = 0; j < 4; ++j) T[i][j] = fast ? element(fast, i, j) : converted.at(i, j);
+  }
+  if (!(T[3][0] == 0.0 && T[3][1] == 0.0 && T[3][2] == 0.0 && T[3][3] == 1.0)) {
     throw py::value_error(std::string(what) + ": a 4x4 pose must have the bottom row 0 0 0 1");
   }
-  ref.position = Eigen::Vector3d(p[3], p[7], p[11]);
-  ref.rotation << p[0], p[1], p[2], p[4], p[5], p[6], p[8], p[9], p[10];
-  if (twist.is_none()) {
-    ref.linear_velocity.setZero();
-    ref.angular_velocity.setZero();
-  } else {
-    read_twist(twist, ref, what);
-  }
+  ref.position = Eigen::Vector3d(T[0][3], T[1][3], T[2][3]);
+  ref.rotation << T[0][0], T[0][1], T[0][2], T[1][0], T[1][1], T[1][2], T[2][0], T[2][1], T[2][2];
+  set_twist();
 }
 
 /// A solver behind the common interface, with an Input of its sizes for the array forms of step().
@@ -612,6 +620,73 @@ void bind_kinematics(py::module_& m) {
           "arm"_a, "an arm's joint names, split to tip");
 }
 
+/// Sets the Python error for the exception being handled, as pybind11's own dispatcher does:
+/// module-local translators first, then the global ones. Call it inside a catch block.
+void translate_exception() {
+  if (py::detail::apply_exception_translators(
+          py::detail::get_local_internals().registered_exception_translators) ||
+      py::detail::apply_exception_translators(
+          py::detail::get_internals().registered_exception_translators)) {
+    return;
+  }
+  PyErr_SetString(PyExc_SystemError, "an exception escaped translation");
+}
+
+/// A property read and written by plain CPython getset functions: pybind11's property dispatch
+/// costs about 0.15 us an access, and a loop sets Input's fields every period.
+struct RawProperty {
+  std::function<py::object(py::handle)> get;
+  std::function<void(py::handle, py::handle)> set;
+};
+
+PyObject* raw_get(PyObject* self, void* closure) noexcept {
+  try {
+    return static_cast<RawProperty*>(closure)->get(self).release().ptr();
+  } catch (...) {
+    translate_exception();
+    return nullptr;
+  }
+}
+
+int raw_set(PyObject* self, PyObject* value, void* closure) noexcept {
+  if (!value) {
+    PyErr_SetString(PyExc_AttributeError, "this attribute cannot be deleted");
+    return -1;
+  }
+  try {
+    static_cast<RawProperty*>(closure)->set(self, value);
+    return 0;
+  } catch (...) {
+    translate_exception();
+    return -1;
+  }
+}
+
+template <typename T>
+void raw_property(py::class_<T>& cls, const char* name, RawProperty p, const char* doc) {
+  // Both live as long as the module: CPython keeps pointers to them.
+  static std::deque<RawProperty> properties;
+  static std::deque<PyGetSetDef> defs;
+  properties.push_back(std::move(p));
+  defs.push_back(PyGetSetDef{name, raw_get, raw_set, doc, &properties.back()});
+  PyObject* d = PyDescr_NewGetSet(reinterpret_cast<PyTypeObject*>(cls.ptr()), &defs.back());
+  if (!d) throw py::error_already_set();
+  cls.attr(name) = py::reinterpret_steal<py::object>(d);
+}
+
+/// A writable view property of an Eigen vector member of T, set from any (n,) real array.
+template <typename T, typename M>
+void raw_vector_property(py::class_<T>& cls, const char* name, M T::*member, const char* doc) {
+  raw_property(cls, name,
+               {[member](py::handle self) -> py::object {
+                  return view(self.cast<T&>().*member, self, true);
+                },
+                [member, name](py::handle self, py::handle value) {
+                  read_vector(value, self.cast<T&>().*member, name);
+                }},
+               doc);
+}
+
 void bind_step_types(py::module_& m) {
   py::enum_<eacik::StepStatus>(m, "StepStatus", "Overall outcome of one control period.")
       .value("Ok", eacik::StepStatus::Ok, "tracked, no limit active")
@@ -748,23 +823,31 @@ void bind_step_types(py::module_& m) {
       m, "Input",
       "Everything step() needs for one period (Solver.make_input()); its arrays are views "
       "to write into in a loop, with Solver.step(input, output).");
-  view_property(in, "torso_position", &Input::torso_position, true,
-                "(nb,) [rad] or [m]: given, not solved");
-  view_property(in, "torso_velocity", &Input::torso_velocity, true, "(nb,) [rad/s] or [m/s]");
-  view_property(in, "secondary", &Input::secondary, true,
-                "(n,) the caller's secondary joint rates, read when use_secondary");
-  in.def_property(
-        "left", [](Input& i) { return &i.reference[0]; },
-        [](Input& i, const Reference& r) { i.reference[0] = r; },
-        py::return_value_policy::reference_internal,
-        "the left PoseReference (a view into this Input)")
-      .def_property(
-          "right", [](Input& i) { return &i.reference[1]; },
-          [](Input& i, const Reference& r) { i.reference[1] = r; },
-          py::return_value_policy::reference_internal,
-          "the right PoseReference (a view into this Input)")
-      .def_readwrite("use_secondary", &Input::use_secondary,
-                     "add secondary to the secondary objectives");
+  raw_vector_property(in, "torso_position", &Input::torso_position,
+                      "(nb,) [rad] or [m]: given, not solved");
+  raw_vector_property(in, "torso_velocity", &Input::torso_velocity, "(nb,) [rad/s] or [m/s]");
+  raw_vector_property(in, "secondary", &Input::secondary,
+                      "(n,) the caller's secondary joint rates, read when use_secondary");
+  for (int k = 0; k < 2; ++k) {
+    const char* side = k == 0 ? "left" : "right";
+    raw_property(in, side,
+                 {[k](py::handle self) -> py::object {
+                    return py::cast(&self.cast<Input&>().reference[k],
+                                    py::return_value_policy::reference_internal, self);
+                  },
+                  [k, side](py::handle self, py::handle value) {
+                    if (!py::isinstance<Reference>(value)) {
+                      throw py::type_error(
+                          std::string(side) + ": expected a PoseReference, got " +
+                          std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+                    }
+                    self.cast<Input&>().reference[k] = value.cast<const Reference&>();
+                  }},
+                 k == 0 ? "the left PoseReference (a view into this Input)"
+                        : "the right PoseReference (a view into this Input)");
+  }
+  in.def_readwrite("use_secondary", &Input::use_secondary,
+                   "add secondary to the secondary objectives");
 
   py::class_<Output> out(
       m, "Output",
@@ -845,9 +928,67 @@ void bind_step_types(py::module_& m) {
       "position qb from q_left, q_right, by damped Newton steps inside the limits. Not real-time.");
 }
 
-RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py::handle lr,
-                   py::handle rp, py::handle rr, py::handle lv, py::handle lw, py::handle rv,
-                   py::handle rw) {
+/// Faults in the pages of a new array in one call (Linux 5.14+). Writing a path's outputs into
+/// fresh memory page by page costs about 1 us per period on a virtual machine, a fifth of a step;
+/// where the call is not supported the pages are faulted as they are written, as without it.
+void prefault(py::array& a) {
+#ifdef MADV_POPULATE_WRITE
+  if (a.nbytes() < (ssize_t{1} << 16)) return;
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(a.mutable_data());
+  const std::uintptr_t first = begin & ~(page - 1);
+  madvise(reinterpret_cast<void*>(first), begin + static_cast<std::uintptr_t>(a.nbytes()) - first,
+          MADV_POPULATE_WRITE);
+#else
+  (void)a;
+#endif
+}
+
+/// The arrays of a RunResult: new ones of T rows (prefaulted), or those of `out`, checked to
+/// have T rows and n joint columns.
+RunResult run_arrays(py::handle out, ssize_t T, ssize_t n) {
+  if (!out.is_none()) {
+    if (!py::isinstance<RunResult>(out)) {
+      throw py::type_error("out: expected a RunResult (from an earlier run()), got " +
+                           std::string(py::str(py::type::handle_of(out).attr("__name__"))));
+    }
+    const RunResult& r = out.cast<const RunResult&>();
+    if (r.command_position.shape(0) != T || r.command_position.shape(1) != n) {
+      throw py::value_error("out: a RunResult of shape (" + std::to_string(T) + ", " +
+                            std::to_string(n) + ") expected, got " +
+                            shape_text(r.command_position.shape(), 2));
+    }
+    return r;
+  }
+  RunResult r;
+  const auto rows = [T](ssize_t c) { return py::array_t<double>({T, c}); };
+  r.command_position = rows(n);
+  r.command_velocity = rows(n);
+  r.ik_position = rows(n);
+  r.ik_velocity = rows(n);
+  r.e1 = rows(6);
+  r.e2 = rows(6);
+  r.e12 = rows(6);
+  r.eps = rows(3);
+  r.lambda = rows(3);
+  r.cost = rows(3);
+  r.min_eigenvalue = py::array_t<double>(T);
+  r.damping = py::array_t<double>(T);
+  r.task_scale = py::array_t<double>(T);
+  r.substeps = py::array_t<std::int32_t>(T);
+  r.saturated = py::array_t<std::int32_t>(T);
+  r.status = py::array_t<std::uint8_t>(T);
+  r.input_fault = py::array_t<std::uint8_t>(T);
+  for (py::array* a : {&r.command_position, &r.command_velocity, &r.ik_position, &r.ik_velocity,
+                       &r.e1, &r.e2, &r.e12}) {
+    prefault(*a);
+  }
+  return r;
+}
+
+py::object run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py::handle lr,
+                    py::handle rp, py::handle rr, py::handle lv, py::handle lw, py::handle rv,
+                    py::handle rw, py::handle out_arg) {
   Solver& s = ps.solver();
   const ssize_t nb = s.kinematics().nb(), n = s.num_joints();
   const Array torso_p = as_real(tp, "torso_position");
@@ -872,24 +1013,21 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
     pv[j] = vel_array[j].data();
   }
 
-  RunResult res;
-  const auto rows = [T](ssize_t c) { return py::array_t<double>({T, c}); };
-  py::array_t<double> cp = rows(n), cv = rows(n), ip = rows(n), iv = rows(n), e1 = rows(6),
-                      e2 = rows(6), e12 = rows(6), eps = rows(3), lam = rows(3), cost = rows(3);
-  py::array_t<double> mine(T), damp(T), scale(T);
-  py::array_t<std::int32_t> sub(T), sat(T);
-  py::array_t<std::uint8_t> status(T), fault(T);
+  RunResult res = run_arrays(out_arg, T, n);
   {
     // Pointers taken with the GIL held; the loop touches no Python object.
     const double *ptp = torso_p.data(), *ptv = torso_v.data(), *plp = l_p.data(), *plr = l_r.data(),
                  *prp = r_p.data(), *prr = r_r.data();
-    double *o_cp = cp.mutable_data(), *o_cv = cv.mutable_data(), *o_ip = ip.mutable_data(),
-           *o_iv = iv.mutable_data(), *o_e1 = e1.mutable_data(), *o_e2 = e2.mutable_data(),
-           *o_e12 = e12.mutable_data(), *o_eps = eps.mutable_data(), *o_lam = lam.mutable_data(),
-           *o_cost = cost.mutable_data(), *o_min = mine.mutable_data(),
-           *o_damp = damp.mutable_data(), *o_scale = scale.mutable_data();
-    std::int32_t *o_sub = sub.mutable_data(), *o_sat = sat.mutable_data();
-    std::uint8_t *o_st = status.mutable_data(), *o_f = fault.mutable_data();
+    const auto f64 = [](py::array& a) { return static_cast<double*>(a.mutable_data()); };
+    double *o_cp = f64(res.command_position), *o_cv = f64(res.command_velocity),
+           *o_ip = f64(res.ik_position), *o_iv = f64(res.ik_velocity), *o_e1 = f64(res.e1),
+           *o_e2 = f64(res.e2), *o_e12 = f64(res.e12), *o_eps = f64(res.eps),
+           *o_lam = f64(res.lambda), *o_cost = f64(res.cost), *o_min = f64(res.min_eigenvalue),
+           *o_damp = f64(res.damping), *o_scale = f64(res.task_scale);
+    auto* o_sub = static_cast<std::int32_t*>(res.substeps.mutable_data());
+    auto* o_sat = static_cast<std::int32_t*>(res.saturated.mutable_data());
+    auto* o_st = static_cast<std::uint8_t*>(res.status.mutable_data());
+    auto* o_f = static_cast<std::uint8_t*>(res.input_fault.mutable_data());
     Input& in = ps.scratch();
     Output out = s.make_output();
     in.use_secondary = false;
@@ -935,24 +1073,122 @@ RunResult run_path(PySolver& ps, py::handle tp, py::handle tv, py::handle lp, py
       o_f[t] = static_cast<std::uint8_t>(d.input_fault);
     }
   }
-  res.command_position = cp;
-  res.command_velocity = cv;
-  res.ik_position = ip;
-  res.ik_velocity = iv;
-  res.e1 = e1;
-  res.e2 = e2;
-  res.e12 = e12;
-  res.eps = eps;
-  res.lambda = lam;
-  res.cost = cost;
-  res.min_eigenvalue = mine;
-  res.damping = damp;
-  res.task_scale = scale;
-  res.substeps = sub;
-  res.saturated = sat;
-  res.status = status;
-  res.input_fault = fault;
-  return res;
+  if (!out_arg.is_none()) return py::reinterpret_borrow<py::object>(out_arg);
+  return py::cast(std::move(res));
+}
+
+/// The keyword or positional arguments of a call matched to `names`: arg[i] is the handle given
+/// for names[i] (null when not given). False when a keyword is not among the names (the call is
+/// meant for another form); TypeError for too many arguments or one given twice.
+template <std::size_t N>
+bool match_arguments(const char* const (&names)[N], PyObject* const* args, Py_ssize_t nargs,
+                     PyObject* kwnames, py::handle (&arg)[N]) {
+  if (nargs > static_cast<Py_ssize_t>(N)) {
+    throw py::type_error("step() takes at most " + std::to_string(N) +
+                         " positional arguments besides self, got " + std::to_string(nargs));
+  }
+  for (Py_ssize_t i = 0; i < nargs; ++i) arg[i] = args[i];
+  const Py_ssize_t nk = kwnames ? PyTuple_GET_SIZE(kwnames) : 0;
+  for (Py_ssize_t k = 0; k < nk; ++k) {
+    PyObject* key = PyTuple_GET_ITEM(kwnames, k);
+    std::size_t i = 0;
+    while (i < N && PyUnicode_CompareWithASCIIString(key, names[i]) != 0) ++i;
+    if (i == N) return false;
+    if (arg[i]) {
+      throw py::type_error(std::string("step() got multiple values for argument '") + names[i] +
+                           "'");
+    }
+    arg[i] = args[nargs + k];
+  }
+  return true;
+}
+
+/// `h` as an Output, else TypeError naming `what`.
+Output& output_of(py::handle h, const char* what) {
+  if (!py::isinstance<Output>(h)) {
+    throw py::type_error(std::string(what) + ": expected an Output (Solver.make_output()), got " +
+                         std::string(py::str(py::type::handle_of(h).attr("__name__"))));
+  }
+  return h.cast<Output&>();
+}
+
+/// Solver.step(): step(input, output) or step(torso_position, torso_velocity, left, right,
+/// left_twist=None, right_twist=None, secondary=None, out=None). A METH_FASTCALL method rather
+/// than two pybind11 overloads: their dispatch and keyword matching cost about 1 us a call, as
+/// much as reading the arrays.
+PyObject* solver_step(PyObject* self, PyObject* const* args, Py_ssize_t nargs,
+                      PyObject* kwnames) noexcept {
+  try {
+    PySolver& ps = py::handle(self).cast<PySolver&>();
+    Solver& sv = ps.solver();
+    static const char* const io_names[] = {"input", "output"};
+    py::handle io[2] = {};
+    const bool io_form = (nargs == 0 || (nargs <= 2 && py::isinstance<Input>(args[0]))) &&
+                         match_arguments(io_names, args, nargs, kwnames, io);
+    if (io_form && io[0]) {
+      if (!io[1]) throw py::type_error("step(input, output): 'output' missing");
+      const eacik::StepStatus st = sv.step(io[0].cast<const Input&>(), output_of(io[1], "output"));
+      return py::cast(st).release().ptr();
+    }
+    static const char* const names[] = {"torso_position", "torso_velocity", "left",      "right",
+                                        "left_twist",     "right_twist",    "secondary", "out"};
+    py::handle a[8] = {};
+    if (!match_arguments(names, args, nargs, kwnames, a)) {
+      throw py::type_error(
+          "step(): unexpected keyword argument; the forms are step(input, output) and "
+          "step(torso_position, torso_velocity, left, right, left_twist=None, right_twist=None, "
+          "secondary=None, out=None)");
+    }
+    for (int i = 0; i < 4; ++i) {
+      if (!a[i]) throw py::type_error(std::string("step(): missing argument '") + names[i] + "'");
+    }
+    const py::handle none = py::none();
+    for (auto& h : a) {
+      if (!h) h = none;
+    }
+    Input& in = ps.scratch();
+    read_vector(a[0], in.torso_position, "torso_position");
+    read_vector(a[1], in.torso_velocity, "torso_velocity");
+    read_pose(a[2], a[4], in.reference[0], "left");
+    read_pose(a[3], a[5], in.reference[1], "right");
+    in.use_secondary = !a[6].is_none();
+    if (in.use_secondary) read_vector(a[6], in.secondary, "secondary");
+    if (!a[7].is_none()) {
+      sv.step(in, output_of(a[7], "out"));
+      return a[7].inc_ref().ptr();
+    }
+    Output o = sv.make_output();
+    sv.step(in, o);
+    return py::cast(std::move(o)).release().ptr();
+  } catch (...) {
+    translate_exception();
+    return nullptr;
+  }
+}
+
+constexpr const char* kStepDoc =
+    "step(self, *args, **kwargs)\n"
+    "Overloaded function.\n\n"
+    "1. step(self, input: Input, output: Output) -> StepStatus\n\n"
+    "One control period from a reused Input into a reused Output (make_input(), make_output()); "
+    "returns the StepStatus. Allocates nothing.\n\n"
+    "2. step(self, torso_position, torso_velocity, left, right, left_twist=None, "
+    "right_twist=None, secondary=None, out=None) -> Output\n\n"
+    "One control period. torso_position, torso_velocity: (nb,); left, right: each hand's pose, a "
+    "4x4 matrix, a (position (3,), rotation (3, 3)) pair or a PoseReference; left_twist, "
+    "right_twist: (6,) [linear; angular] or a (linear, angular) pair (None: zero); secondary: "
+    "(n,) joint rates (None: none). Returns an Output (out, when given, is written and "
+    "returned). Float32 and integer arrays are converted to float64; wrong shapes raise"
+    " ValueError; non-finite values give StepStatus.RejectedInput.";
+
+/// Puts solver_step on the Solver class as its method `step`.
+void add_step(py::class_<PySolver>& cls) {
+  static PyMethodDef def = {
+      "step", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(solver_step)),
+      METH_FASTCALL | METH_KEYWORDS, kStepDoc};
+  PyObject* descr = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(cls.ptr()), &def);
+  if (!descr) throw py::error_already_set();
+  cls.attr("step") = py::reinterpret_steal<py::object>(descr);
 }
 
 void bind_solvers(py::module_& m) {
@@ -968,53 +1204,18 @@ void bind_solvers(py::module_& m) {
       m, "Solver",
       "The interface every dual-arm solver offers (EacIk, ZnnIk, DlsIk; sizes at run time). "
       "Not thread-safe: one solver per thread.");
-  s.def(
-       "step", [](PySolver& ps, const Input& in, Output& out) { return ps.solver().step(in, out); },
-       "input"_a, "output"_a,
-       "One control period from a reused Input into a reused Output (make_input(), make_output()); "
-       "returns the StepStatus. Allocates nothing.")
-      .def(
-          "step",
-          [](PySolver& ps, py::handle tp, py::handle tv, py::handle left, py::handle right,
-             py::handle lt, py::handle rt, py::handle secondary, py::object out) -> py::object {
-            Solver& sv = ps.solver();
-            Input& in = ps.scratch();
-            read_vector(tp, in.torso_position, "torso_position");
-            read_vector(tv, in.torso_velocity, "torso_velocity");
-            read_pose(left, lt, in.reference[0], "left");
-            read_pose(right, rt, in.reference[1], "right");
-            in.use_secondary = !secondary.is_none();
-            if (in.use_secondary) read_vector(secondary, in.secondary, "secondary");
-            if (!out.is_none()) {
-              sv.step(in, out.cast<Output&>());
-              return out;
-            }
-            Output o = sv.make_output();
-            sv.step(in, o);
-            return py::cast(std::move(o));
-          },
-          "torso_position"_a, "torso_velocity"_a, "left"_a, "right"_a, "left_twist"_a = py::none(),
-          "right_twist"_a = py::none(), "secondary"_a = py::none(), "out"_a = py::none(),
-          "One control period. torso_position, torso_velocity: (nb,); left, right: each hand's "
-          "pose, a 4x4 "
-          "matrix, a (position (3,), rotation (3, 3)) pair or a PoseReference; left_twist, "
-          "right_twist: (6,) "
-          "[linear; angular] or a (linear, angular) pair (None: zero); secondary: (n,) joint rates "
-          "(None: "
-          "none). Returns an Output (out, when given, is written and returned). Float32, integer "
-          "and "
-          "non-contiguous arrays are converted to float64; wrong shapes raise ValueError; "
-          "non-finite values "
-          "give StepStatus.RejectedInput.")
-      .def("run", &run_path, "torso_position"_a, "torso_velocity"_a, "left_position"_a,
-           "left_rotation"_a, "right_position"_a, "right_rotation"_a,
-           "left_linear_velocity"_a = py::none(), "left_angular_velocity"_a = py::none(),
-           "right_linear_velocity"_a = py::none(), "right_angular_velocity"_a = py::none(),
-           "Steps a whole path of T periods in C++ (the GIL released): torso (T, nb) and its "
-           "rates, per hand "
-           "positions (T, 3), rotations (T, 3, 3), velocities (T, 3) (None: zero). Continues from "
-           "the "
-           "solver's state. Returns a RunResult.")
+  add_step(s);
+  s.def("run", &run_path, "torso_position"_a, "torso_velocity"_a, "left_position"_a,
+        "left_rotation"_a, "right_position"_a, "right_rotation"_a,
+        "left_linear_velocity"_a = py::none(), "left_angular_velocity"_a = py::none(),
+        "right_linear_velocity"_a = py::none(), "right_angular_velocity"_a = py::none(),
+        "out"_a = py::none(),
+        "Steps a whole path of T periods in C++ (the GIL released): torso (T, nb) and its "
+        "rates, per hand "
+        "positions (T, 3), rotations (T, 3, 3), velocities (T, 3) (None: zero). Continues from "
+        "the "
+        "solver's state. Returns a RunResult; out, a RunResult of an earlier run of as many "
+        "periods, is written in place and returned.")
       .def(
           "reset",
           [](PySolver& ps, py::handle ql, py::handle qr) {

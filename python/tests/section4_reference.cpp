@@ -3,15 +3,18 @@
 // configurations, writing every value with 17 significant digits (exact as read back).
 // With --bench, times the C++ loop that Solver.run() wraps (python/bench_step.py).
 // Usage: eacik_python_reference <urdf> <out_dir> <steps>
-//        eacik_python_reference --bench <urdf> <steps> <repeats>
+//        eacik_python_reference --bench <urdf> <steps> <repeats>   (repeats 0: one run per
+//        line of stdin)
 #include <eacik/eacik.hpp>
 #include <eacik/paper.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -25,8 +28,11 @@ void write(std::ofstream& f, const Eigen::Ref<const Eigen::MatrixXd>& m) {
   }
 }
 
-// Median over `repeats` runs of the time per step [s] of EAC-IK (recommended) along the first
-// `steps` periods of the Section 4 path, references precomputed, from the static solve at t = 0.
+// The time per step [s] of EAC-IK (recommended) along the first `steps` periods of the Section 4
+// path, references precomputed, from the static solve at t = 0: the median over `repeats` runs,
+// or with repeats = 0 one run per line read from stdin, its time printed at once (so that a
+// caller can pair each C++ run with a Python run made milliseconds later), either the bare loop
+// or the loop that also keeps every period's outputs as Solver.run() does.
 int bench(const char* urdf, long steps, int repeats) {
   const eacik::Model model = eacik::load_urdf_file(urdf);
   const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
@@ -46,8 +52,36 @@ int bench(const char* urdf, long steps, int repeats) {
   ik.solve_static(path[0].torso_position, path[0].reference[0], path[0].reference[1], q1, q2);
   auto in = ik.make_input();
   auto out = ik.make_output();
-  std::vector<double> per_step;
-  for (int r = 0; r < repeats; ++r) {
+  // What Solver.run() keeps of each period, in its layout: the four joint vectors, e1, e2, e12,
+  // eps, lambda, cost, three scalars, two counts and two codes (allocated once, as run(out=)).
+  const long n = ik.num_joints();
+  std::vector<double> joints(4 * steps * n), tasks(18 * steps), weights(9 * steps),
+      scalars(3 * steps);
+  std::vector<std::int32_t> counts(2 * steps);
+  std::vector<std::uint8_t> codes(2 * steps);
+  const auto store = [&](long i, eacik::StepStatus st) {
+    using Map = Eigen::Map<Eigen::VectorXd>;
+    Map(&joints[(0 * steps + i) * n], n) = out.command_position;
+    Map(&joints[(1 * steps + i) * n], n) = out.command_velocity;
+    Map(&joints[(2 * steps + i) * n], n) = out.ik_position;
+    Map(&joints[(3 * steps + i) * n], n) = out.ik_velocity;
+    const auto& d = out.diagnostics;
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(tasks.data() + (6 * i)) = d.e1;
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(tasks.data() + (6 * (steps + i))) = d.e2;
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(tasks.data() + (6 * (2 * steps + i))) = d.e12;
+    Eigen::Map<Eigen::Vector3d>(weights.data() + (3 * i)) = d.eps;
+    Eigen::Map<Eigen::Vector3d>(weights.data() + (3 * (steps + i))) = d.lambda;
+    Eigen::Map<Eigen::Vector3d>(weights.data() + (3 * (2 * steps + i))) = d.cost;
+    scalars[i] = d.min_eigenvalue;
+    scalars[steps + i] = d.damping;
+    scalars[2 * steps + i] = d.task_scale;
+    counts[i] = d.substeps;
+    counts[steps + i] = d.saturated;
+    codes[i] = static_cast<std::uint8_t>(st);
+    codes[steps + i] = static_cast<std::uint8_t>(d.input_fault);
+  };
+  double checksum = 0;
+  const auto once = [&](bool keep) {
     ik.reset(q1, q2);
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < steps; ++i) {
@@ -55,11 +89,28 @@ int bench(const char* urdf, long steps, int repeats) {
       in.torso_position = path[i].torso_position;
       in.torso_velocity = path[i].torso_velocity;
       in.reference = path[i].reference;
-      ik.step(in, out);
+      const eacik::StepStatus st = ik.step(in, out);
+      if (keep) store(i, st);
     }
-    per_step.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps);
+    const double per_step =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
+    // The kept outputs are read (and printed at the end), so that their stores stay.
+    checksum += joints.back() + tasks.back() + weights.back() + scalars.back() + counts.back() +
+                codes.back();
+    return per_step;
+  };
+  if (repeats == 0) {
+    // A line "keep" runs the loop that stores the outputs, any other line the bare loop.
+    std::string line;
+    while (std::getline(std::cin, line)) {
+      std::printf("%.9e\n", once(line == "keep"));
+      std::fflush(stdout);
+    }
+    std::fprintf(stderr, "checksum %g\n", checksum);
+    return 0;
   }
+  std::vector<double> per_step;
+  for (int r = 0; r < repeats; ++r) per_step.push_back(once(false));
   std::sort(per_step.begin(), per_step.end());
   std::printf("%.9e\n", per_step[per_step.size() / 2]);
   return 0;

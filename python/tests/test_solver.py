@@ -97,6 +97,79 @@ def test_run_equals_step_loop(model, topo):
     assert res.command_position.shape == (300, 16) and res.eps.shape == (300, 3)
 
 
+def test_run_into_an_earlier_result(model, topo):
+    path = eacik.paper.section4_path(np.arange(200) * 1e-3)
+    a, b = eacik.DlsIk(model, topo), eacik.DlsIk(model, topo)
+    start(a)
+    start(b)
+    fresh = a.run(**path)
+    reused = b.run(**path)
+    keep = reused.command_position
+    start(b)
+    again = b.run(**path, out=reused)
+    assert again is reused and again.command_position is keep  # written in place
+    for name in ("command_position", "ik_velocity", "e12", "eps", "min_eigenvalue", "substeps",
+                 "status", "input_fault"):
+        assert np.array_equal(getattr(fresh, name), getattr(again, name)), name
+    with pytest.raises(ValueError, match=r"out: a RunResult of shape \(100, 16\) expected, got \(200, 16\)"):
+        b.run(**eacik.paper.section4_path(np.arange(100) * 1e-3), out=reused)
+    with pytest.raises(TypeError, match="out: expected a RunResult"):
+        b.run(**path, out=b.make_output())
+
+
+def test_step_call_forms_and_argument_errors(model, topo):
+    ik = eacik.EacIk(model, topo)
+    start(ik)
+    qb, qbd, left, right = inputs(0)
+    state = ik.position
+    ref = ik.step(qb, qbd, left, right)
+    ik.reset(state[:8], state[8:])
+    kw = ik.step(torso_velocity=qbd, right=right, left=left, torso_position=qb, out=ik.make_output())
+    assert np.array_equal(ref.command_position, kw.command_position)
+    inp, out = ik.make_input(), ik.make_output()
+    inp.torso_position, inp.torso_velocity, inp.left, inp.right = qb, qbd, left, right
+    ik.reset(state[:8], state[8:])
+    assert ik.step(output=out, input=inp) == ref.status
+    assert np.array_equal(out.command_position, ref.command_position)
+    with pytest.raises(TypeError, match="missing argument 'right'"):
+        ik.step(qb, qbd, left)
+    with pytest.raises(TypeError, match="multiple values for argument 'left'"):
+        ik.step(qb, qbd, left, right, left=left)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        ik.step(qb, qbd, left, right, outt=out)
+    with pytest.raises(TypeError, match="at most 8 positional"):
+        ik.step(qb, qbd, left, right, None, None, None, out, None)
+    with pytest.raises(TypeError, match="out: expected an Output"):
+        ik.step(qb, qbd, left, right, out=inp)
+    with pytest.raises(TypeError, match="output: expected an Output"):
+        ik.step(inp, inp)
+    with pytest.raises(TypeError, match="'output' missing"):
+        ik.step(inp)
+    assert "step(self, input: Input, output: Output)" in eacik.Solver.step.__doc__
+    # Input's fields: checked on assignment, views on reading.
+    with pytest.raises(TypeError, match="left: expected a PoseReference, got int"):
+        inp.left = 3
+    with pytest.raises(ValueError, match=r"torso_velocity: expected shape \(3,\), got \(4,\)"):
+        inp.torso_velocity = np.zeros(4)
+    with pytest.raises(AttributeError, match="cannot be deleted"):
+        del inp.right
+    view = inp.torso_position
+    inp.torso_position = qb[::-1].copy()
+    assert np.array_equal(view, qb[::-1]) and "(nb,)" in type(inp).torso_position.__doc__
+    inp.right.position[0] += 1.0  # a view into the Input
+    assert inp.right.position[0] == right.position[0] + 1.0
+    # Strided float64 views are read through their strides, not misread.
+    wide = np.zeros((3, 2))
+    wide[:, 0] = qb
+    ik.reset(state[:8], state[8:])
+    o = ik.step(wide[:, 0], qbd, (left.position, np.asfortranarray(left.rotation)), right,
+                (left.linear_velocity, left.angular_velocity))
+    assert np.array_equal(o.command_position, ref.command_position)
+    big = np.asarray(qb, dtype=">f8")  # non-native byte order: converted
+    ik.reset(state[:8], state[8:])
+    assert np.array_equal(ik.step(big, qbd, left, right).command_position, ref.command_position)
+
+
 def test_four_by_four_pose_and_conversions(model, topo):
     ik = eacik.EacIk(model, topo)
     start(ik)
