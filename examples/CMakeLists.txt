@@ -17,17 +17,24 @@ foreach(program paper_simulation noise_sweep gamma_sweep circle_tracking square_
 endforeach()
 
 # Closed loop in MuJoCo (Debian's libmujoco-dev): the commands driving a simulated robot with
-# servos and a held box. Off by default: its runs and their figures are not validated yet.
-option(EACIK_BUILD_MUJOCO "Build examples/mujoco_closed_loop (needs libmujoco-dev; not validated yet)" OFF)
-if(EACIK_BUILD_MUJOCO)
-  find_path(EACIK_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-  find_library(EACIK_MUJOCO_LIBRARY mujoco)
+# servos and a held box (docs/results.md, "Closed loop in MuJoCo"). Built by default where MuJoCo
+# is found; its short run is a ctest (tests/CMakeLists.txt).
+find_path(EACIK_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(EACIK_MUJOCO_LIBRARY mujoco)
+set(EACIK_MUJOCO_DEFAULT OFF)
+if(EACIK_MUJOCO_INCLUDE_DIR AND EACIK_MUJOCO_LIBRARY)
+  set(EACIK_MUJOCO_DEFAULT ON)
 endif()
-if(EACIK_BUILD_MUJOCO AND EACIK_MUJOCO_INCLUDE_DIR AND EACIK_MUJOCO_LIBRARY)
+option(EACIK_BUILD_MUJOCO "Build examples/mujoco_closed_loop (needs libmujoco-dev)"
+       ${EACIK_MUJOCO_DEFAULT})
+if(EACIK_BUILD_MUJOCO AND EACIK_MUJOCO_DEFAULT)
   eacik_add_example(mujoco_closed_loop mujoco_closed_loop.cpp)
   target_include_directories(mujoco_closed_loop SYSTEM PRIVATE ${EACIK_MUJOCO_INCLUDE_DIR})
   target_link_libraries(mujoco_closed_loop PRIVATE eacik_repro ${EACIK_MUJOCO_LIBRARY})
 elseif(EACIK_BUILD_MUJOCO)
-  message(WARNING "MuJoCo not found: mujoco_closed_loop is not built and its test not registered "
-                  "(install libmujoco-dev)")
+  message(FATAL_ERROR "EACIK_BUILD_MUJOCO is ON but MuJoCo (mujoco/mujoco.h, libmujoco) is not "
+                      "found: install libmujoco-dev (scripts/setup.sh) or set it OFF")
+elseif(NOT EACIK_MUJOCO_DEFAULT)
+  message(STATUS "eacik: MuJoCo not found: examples/mujoco_closed_loop and its test are not built "
+                 "(Debian: libmujoco-dev)")
 endif()

@@ -9,12 +9,14 @@ viewer=${EACIK_SETUP_VIEWER:-1}
 viewer_dir="$(cd "$(dirname "$0")/.." && pwd)/viewer"
 
 # clang-14 and libclang-rt-14-dev (libFuzzer) are for the fuzzer that scripts/test.sh runs;
-# python3-dev, pybind11-dev, python3-numpy and python3-pytest for the Python bindings (python/).
+# python3-dev, pybind11-dev, python3-numpy and python3-pytest for the Python bindings (python/);
+# libmujoco-dev for the closed loop in MuJoCo (examples/mujoco_closed_loop.cpp).
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
+  libmujoco-dev
   python3-matplotlib
   python3-dev pybind11-dev python3-numpy python3-pytest
   clang-14 libclang-rt-14-dev

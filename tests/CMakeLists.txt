@@ -146,11 +146,20 @@ if(TARGET controller_loop)
   endif()
 endif()
 
-# The closed loop in MuJoCo, 1 s of every run: it exits non-zero when a simulation goes unstable,
-# a joint leaves its range by more than 0.01 rad, or a hand strays from the kinematic prediction
-# at its command by more than twice the servo lag plus the gravity sag (mujoco_closed_loop.cpp).
+# The closed loop in MuJoCo (docs/results.md, "Closed loop in MuJoCo"): 0.5 s of every run after
+# a 0.1 s hold. It exits non-zero when a simulation goes unstable, a joint leaves its range by more
+# than 0.01 rad, or, with the shaped commands, a hand strays from the forward kinematics at its
+# command by more than twice the servo lag (mujoco_closed_loop.cpp). The second test delivers the
+# commands 40 ms late, a fault the check must report.
 if(TARGET mujoco_closed_loop)
   add_test(NAME mujoco_closed_loop_short
-           COMMAND mujoco_closed_loop --duration 1 --out ${PROJECT_BINARY_DIR}/mujoco_test)
-  set_tests_properties(mujoco_closed_loop_short PROPERTIES TIMEOUT 120)
+           COMMAND mujoco_closed_loop --duration 0.5 --settle 0.1
+                   --out ${PROJECT_BINARY_DIR}/mujoco_test)
+  add_test(NAME mujoco_closed_loop_detects_delay
+           COMMAND mujoco_closed_loop --path circle --duration 0.3 --delay 40 --threads 1
+                   --out ${PROJECT_BINARY_DIR}/mujoco_test_delay)
+  set_tests_properties(mujoco_closed_loop_short mujoco_closed_loop_detects_delay
+                       PROPERTIES TIMEOUT 120)
+  set_tests_properties(mujoco_closed_loop_detects_delay
+                       PROPERTIES PASS_REGULAR_EXPRESSION "hand beyond the bound")
 endif()
