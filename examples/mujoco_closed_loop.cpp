@@ -354,10 +354,10 @@ struct Result {
   long sat_periods = 0;                           ///< periods with a servo at its limit
   std::string tau_max_joint, sat_joint;           ///< the joint of tau_max, the most saturated
   double f_int_mean = 0, f_int_max = 0, t_int_mean = 0, t_int_max = 0;
-  double dev_max = 0, bound = 0;  ///< hands vs kinematic prediction, and its bound [m]
-  double limit_excess = 0;        ///< largest excursion past a joint range [rad]
-  bool stable = true;             ///< finite state, no MuJoCo instability warning
-  long ik_not_ok = 0;             ///< IK steps whose status was not Ok
+  double dev_mean = 0, dev_max = 0, bound = 0;  ///< hands vs kinematic prediction, bound [m]
+  double limit_excess = 0;                      ///< largest excursion past a joint range [rad]
+  bool stable = true;                           ///< finite state, no MuJoCo instability warning
+  long ik_not_ok = 0;                           ///< IK steps whose status was not Ok
   std::vector<Sample> samples;
   /// The bound assumes smooth commands: it is checked on the shaped runs only (the unshaped
   /// ones, the IK's own noisy state sent to the servos, are the comparison the shaper is for).
@@ -690,6 +690,7 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
           smp.dev,
           (site_position(d, proto.site[k]) - site_position(kin.get(), proto.site[k])).norm());
     }
+    r.dev_mean += smp.dev;
     r.dev_max = std::max(r.dev_max, smp.dev);
     r.f_int_mean += f_int;
     r.t_int_mean += t_int;
@@ -709,6 +710,7 @@ Result run_case(const Case& c, const Robot& robot, const Plant& proto, unsigned 
   r.e_pos_mean /= periods;
   r.e_ang_mean /= periods;
   r.q_err_mean /= periods;
+  r.dev_mean /= periods;
   r.f_int_mean /= periods;
   r.t_int_mean /= periods;
   r.tau_rms = std::sqrt(tau_sq / (double(samples) * 16));
@@ -747,16 +749,17 @@ void write_table(const std::filesystem::path& file, const std::vector<Result>& r
        "mean,"
        "q_err_max,tau_rms,tau_max,tau_max_joint,tau_rate_rms,saturation,sat_periods,sat_joint,"
        "f_int_mean,f_int_max,"
-       "t_int_mean,t_int_max,dev_max,dev_bound,limit_excess,ik_not_ok,stable,within_bound,passed\n";
+       "t_int_mean,t_int_max,dev_mean,dev_max,dev_bound,limit_excess,ik_not_ok,stable,within_bound,"
+       "passed\n";
   for (const Result& r : rows) {
     f << r.c.path->name << ',' << name(r.c.method) << ',' << r.c.held << ',' << r.c.snr << ','
       << r.c.shaped << ',' << r.c.gravity_compensation << ',' << r.e_pos_mean << ',' << r.e_pos_max
       << ',' << r.e_ang_mean << ',' << r.e_ang_max << ',' << r.q_err_mean << ',' << r.q_err_max
       << ',' << r.tau_rms << ',' << r.tau_max << ',' << r.tau_max_joint << ',' << r.rate_rms << ','
       << r.saturation << ',' << r.sat_periods << ',' << r.sat_joint << ',' << r.f_int_mean << ','
-      << r.f_int_max << ',' << r.t_int_mean << ',' << r.t_int_max << ',' << r.dev_max << ','
-      << r.bound << ',' << r.limit_excess << ',' << r.ik_not_ok << ',' << r.stable << ','
-      << r.within_bound() << ',' << r.passed() << '\n';
+      << r.f_int_max << ',' << r.t_int_mean << ',' << r.t_int_max << ',' << r.dev_mean << ','
+      << r.dev_max << ',' << r.bound << ',' << r.limit_excess << ',' << r.ik_not_ok << ','
+      << r.stable << ',' << r.within_bound() << ',' << r.passed() << '\n';
   }
 }
 

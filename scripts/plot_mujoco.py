@@ -118,18 +118,20 @@ def tables(src):
         return "%.*f" % (digits, float(x) * scale)
 
     out = ["Free hands, shaped commands, SNR 55 dB (errors in mm and mrad):", "",
-           "| path | method | hand pos. mean / max | hand ori. mean / max | vs prediction max "
-           "(bound) | joint max [mrad] | arm τ RMS [N m] | τ max [N m] (joint) | arm τ̇ RMS "
-           "[N m/s] | saturated periods |",
+           "| path | method | hand pos. mean / max | hand ori. mean / max | vs prediction mean / "
+           "max (bound) | joint mean / max [mrad] | arm τ RMS [N m] | τ max [N m] (joint) | "
+           "arm τ̇ RMS [N m/s] | saturated periods |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for path in PATHS:
         for m in METHODS:
             r = get(path, m, "0", "55", "1")
-            row = "| %s | %s | %s / %s | %s / %s | %s (%s) | %s | %s | %s (%s) | %.0f | %s |"
+            row = ("| %s | %s | %s / %s | %s / %s | %s / %s (%s) | %s / %s | %s | %s (%s) | %.0f "
+                   "| %s |")
             out.append(row % (
                 path, m, f(r["e_pos_mean"], 1e3), f(r["e_pos_max"], 1e3),
-                f(r["e_ang_mean"], 1e3), f(r["e_ang_max"], 1e3), f(r["dev_max"], 1e3),
-                f(r["dev_bound"], 1e3), f(r["q_err_max"], 1e3, 1), f(r["tau_rms"]),
+                f(r["e_ang_mean"], 1e3), f(r["e_ang_max"], 1e3), f(r["dev_mean"], 1e3),
+                f(r["dev_max"], 1e3), f(r["dev_bound"], 1e3), f(r["q_err_mean"], 1e3),
+                f(r["q_err_max"], 1e3, 1), f(r["tau_rms"]),
                 f(r["tau_max"], 1, 1), r["tau_max_joint"], float(r["tau_rate_rms"]),
                 r["sat_periods"]))
     out += ["", "Shaper off (the IK state θ, θ̇ sent to the servos) against on, SNR 55 dB:",
@@ -151,17 +153,18 @@ def tables(src):
                            f(b["e_pos_mean"], 1e3)))
     out += ["", "Held box, transport:", "",
             "| run | method | internal force mean / max [N] | internal torque mean / max [N m] | "
-            "hand pos. mean / max [mm] | vs prediction max [mm] | arm τ̇ RMS [N m/s] | "
+            "hand pos. mean / max [mm] | vs prediction mean / max [mm] | arm τ̇ RMS [N m/s] | "
             "saturated periods |",
             "|---|---|---|---|---|---|---|---|"]
     for label, snr, shaped in (("shaped, no noise", "inf", "1"), ("shaped, SNR 55 dB", "55", "1"),
                                ("unshaped, SNR 55 dB", "55", "0")):
         for m in METHODS:
             r = get("transport", m, "1", snr, shaped)
-            out.append("| %s | %s | %s / %s | %s / %s | %s / %s | %s | %.0f | %s |" % (
+            out.append("| %s | %s | %s / %s | %s / %s | %s / %s | %s / %s | %.0f | %s |" % (
                 label, m, f(r["f_int_mean"]), f(r["f_int_max"], 1, 1), f(r["t_int_mean"], 1, 3),
                 f(r["t_int_max"], 1, 2), f(r["e_pos_mean"], 1e3), f(r["e_pos_max"], 1e3),
-                f(r["dev_max"], 1e3), float(r["tau_rate_rms"]), r["sat_periods"]))
+                f(r["dev_mean"], 1e3), f(r["dev_max"], 1e3), float(r["tau_rate_rms"]),
+                r["sat_periods"]))
     with open(os.path.join(src, "tables.md"), "w") as fh:
         fh.write("\n".join(out) + "\n")
 
