@@ -123,9 +123,10 @@ TEST(EpisodeSafety, Dls) {
 }
 
 // The recovery criterion (docs/reliability.md, "Robot-like generated models and the limit
-// episodes"): not yet met by any method with the limit-aware solve (arms still end pinned at a
-// limit after some unreachable targets: the counts per method and variant are there), so these
-// sweeps run on demand only: --gtest_also_run_disabled_tests, EACIK_EPISODES=100000 for more.
+// episodes"): not yet met by these sweeps (every method recovers in 99-100 of 100, but one or two
+// episodes end with a joint resting at a limit: the counts per method and variant are there), so
+// they run on demand only: --gtest_also_run_disabled_tests, EACIK_EPISODES=100000 for more. The
+// fixed-size sweep (test_episodes_fixed.cpp) meets it and runs in ctest.
 TEST(Episodes, DISABLED_EacRecovers) {
   expect_recovery<Eac>("eac", kEpisodes);
 }

@@ -8,7 +8,7 @@ namespace {
 
 using FixedEac = eacik::EacIk<2, 7>;
 
-TEST(EpisodesFixedSize, DISABLED_EacRecovers) {
+TEST(EpisodesFixedSize, EacRecovers) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 50);
   const auto rep = eacik_test::sweep<FixedEac>(seeds, eacik::SolverParams::recommended(), {2, 7});
   std::cout << rep.table("eac<2,7>");

@@ -195,7 +195,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   ArmVector q1_, q2_;
   JointVector u_, rate_, theta_start_, lo_, hi_, correction_;
   // The last configuration that tracked its references (max eps below recovery.stall_error, no
-  // joint held): where a retreat goes (the posture target before there is one).
+  // joint held at a position limit): where a retreat goes (the posture target before there is one).
   JointVector last_good_;
   bool have_good_ = false;
   // The last period's inputs, for still().
@@ -758,8 +758,10 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
   // 4. A stall against a limit, with the inputs still, starts a retreat from the next period on.
   if (params_.recovery.enabled) {
     const bool at_rest = still(in);
+    // A configuration that tracked: the error small and no joint held at a position limit (speed
+    // limits may bind, as while the posture objective moves a slow joint).
     if (!d.flags.retreating && !(eps_start > Scalar(params_.recovery.stall_error)) &&
-        !d.flags.position_limited && !d.flags.velocity_limited) {
+        !d.flags.position_limited) {
       last_good_ = theta_start_;
       have_good_ = true;
     }

@@ -35,10 +35,12 @@ struct LimitParams {
 /// What the limit-aware solve did at one evaluation.
 template <typename Scalar>
 struct SaturationReport {
-  int saturated = 0;      ///< joints held at a bound
-  Scalar scale = 1;       ///< smallest task scaling applied (1: the full task rate) [-]
-  bool position = false;  ///< a joint was held at a position bound
-  bool speed = false;     ///< a joint was held at its speed limit
+  int saturated = 0;  ///< joints held at a bound
+  Scalar scale = 1;   ///< smallest task scaling applied (1: the full task rate) [-]
+  /// A joint was held at a position bound, or the task's scale was set by a joint's position
+  /// bound (a joint at its limit that the task pushes outward, with no joint to spare).
+  bool position = false;
+  bool speed = false;  ///< a joint was held at its speed limit
 };
 
 /// Position and speed limits of NJ joints (Dynamic allowed) and the operations that keep a rate,
@@ -201,6 +203,8 @@ class SaturatedSolve {
     fixed_.setZero();
     std::array<Scalar, 2> scale{{1, 1}}, best{{-1, -1}};
     std::array<bool, 2> done{{false, false}};
+    // Whether the best scale of a group was set by a position bound of its critical joint.
+    std::array<bool, 2> best_at_position{{false, false}};
     for (int pass = 0; pass < n; ++pass) {
       bool again = false;
       bool have_task = false;
@@ -245,6 +249,11 @@ class SaturatedSolve {
                                : std::min(s_max, Scalar(1));
         if (fit > best[g]) {
           best[g] = fit;
+          // The bound the critical joint meets: a position bound where the box edge is inside
+          // the speed limit, (limit - theta)/h.
+          best_at_position[g] =
+              critical >= 0 && std::abs(task_[critical] > Scalar(0) ? hi[critical] : lo[critical]) <
+                                   speed_[critical];
           best_free_.segment(begin_[g], end_[g] - begin_[g]) =
               free_.segment(begin_[g], end_[g] - begin_[g]);
           best_fixed_.segment(begin_[g], end_[g] - begin_[g]) =
@@ -292,6 +301,9 @@ class SaturatedSolve {
       (std::abs(fixed_[i]) >= speed_[i] ? report.speed : report.position) = true;
     }
     report.scale = std::min(scale[0], scale[1]);
+    for (int g = 0; g < groups_; ++g) {
+      if (scale[g] < Scalar(1) && best_at_position[g]) report.position = true;
+    }
     return report;
   }
 
