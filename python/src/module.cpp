@@ -43,6 +43,36 @@ int arm_index(int arm) {
 /// The rotation-error conventions of EacIk (both precompiled).
 enum class Orientation { RotationVector, EulerZYX };
 
+/// A bound class's Python type and pybind11 record, looked up once: py::isinstance and cast look
+/// both up in a hash map on every call, about 0.1 us a pair in step()'s arguments.
+struct BoundType {
+  PyTypeObject* type = nullptr;
+  const py::detail::type_info* info = nullptr;
+  template <typename T>
+  void set() {
+    info = py::detail::get_type_info(typeid(T));
+    type = info ? info->type : nullptr;
+  }
+};
+BoundType input_type, output_type, reference_type;
+
+/// A new reference to the Python StepStatus of `st`. pybind11 casts an enum by making a new
+/// Python object each time; these four are made once (bind_solvers) and shared.
+std::array<py::handle, 4> status_objects;
+
+PyObject* status_object(eacik::StepStatus st) {
+  return status_objects[static_cast<std::size_t>(st)].inc_ref().ptr();
+}
+
+/// The T held by h when h is an initialised instance of `bt` (or a Python subclass), else null.
+template <typename T>
+T* bound(py::handle h, const BoundType& bt) {
+  if (!bt.type || !PyObject_TypeCheck(h.ptr(), bt.type)) return nullptr;
+  auto* inst = reinterpret_cast<py::detail::instance*>(h.ptr());
+  const py::detail::value_and_holder v = inst->get_value_and_holder(bt.info, false);
+  return v && v.holder_constructed() ? static_cast<T*>(v.value_ptr()) : nullptr;
+}
+
 void read_twist(py::handle twist, Reference& ref, const char* what) {
   if (PyTuple_Check(twist.ptr()) || PyList_Check(twist.ptr())) {
     const Py_ssize_t size = PySequence_Fast_GET_SIZE(twist.ptr());
@@ -64,12 +94,12 @@ void read_twist(py::handle twist, Reference& ref, const char* what) {
 }
 
 void read_pose(py::handle pose, py::handle twist, Reference& ref, const char* what) {
-  if (py::isinstance<Reference>(pose)) {
+  if (const Reference* given = bound<Reference>(pose, reference_type)) {
     if (!twist.is_none()) {
       throw py::value_error(std::string(what) +
                             ": a PoseReference carries its own twist; give no separate twist");
     }
-    ref = pose.cast<const Reference&>();
+    ref = *given;
     return;
   }
   const auto set_twist = [&] {
@@ -713,6 +743,11 @@ void bind_step_types(py::module_& m) {
       .value("RightAngularVelocity", eacik::InputFault::RightAngularVelocity)
       .value("Secondary", eacik::InputFault::Secondary)
       .value("ErrorOverflow", eacik::InputFault::ErrorOverflow);
+  for (eacik::StepStatus st : {eacik::StepStatus::Ok, eacik::StepStatus::Limited,
+                               eacik::StepStatus::Degraded, eacik::StepStatus::RejectedInput}) {
+    // Kept for the module's lifetime (released: the interpreter owns them at exit).
+    status_objects[static_cast<std::size_t>(st)] = py::cast(st).release();
+  }
   // "None" is a keyword; InputFault.None_ is its name, and getattr(InputFault, "None") works too.
   fault.attr("None") = py::cast(eacik::InputFault::None);
   m.def(
@@ -836,12 +871,13 @@ void bind_step_types(py::module_& m) {
                                     py::return_value_policy::reference_internal, self);
                   },
                   [k, side](py::handle self, py::handle value) {
-                    if (!py::isinstance<Reference>(value)) {
+                    const Reference* r = bound<Reference>(value, reference_type);
+                    if (!r) {
                       throw py::type_error(
                           std::string(side) + ": expected a PoseReference, got " +
                           std::string(py::str(py::type::handle_of(value).attr("__name__"))));
                     }
-                    self.cast<Input&>().reference[k] = value.cast<const Reference&>();
+                    self.cast<Input&>().reference[k] = *r;
                   }},
                  k == 0 ? "the left PoseReference (a view into this Input)"
                         : "the right PoseReference (a view into this Input)");
@@ -861,7 +897,10 @@ void bind_step_types(py::module_& m) {
                 "unshaped IK theta at the end of the period (n,)");
   view_property(out, "ik_velocity", &Output::ik_velocity, false,
                 "mean IK rate over the period (n,)");
-  out.def_readonly("status", &Output::status, "StepStatus")
+  out.def_property_readonly(
+         "status",
+         [](const Output& o) { return py::reinterpret_steal<py::object>(status_object(o.status)); },
+         "StepStatus")
       .def_property_readonly(
           "diagnostics", [](Output& o) { return &o.diagnostics; },
           py::return_value_policy::reference_internal, "Diagnostics (a view into this Output)")
@@ -1105,11 +1144,12 @@ bool match_arguments(const char* const (&names)[N], PyObject* const* args, Py_ss
 
 /// `h` as an Output, else TypeError naming `what`.
 Output& output_of(py::handle h, const char* what) {
-  if (!py::isinstance<Output>(h)) {
+  Output* o = bound<Output>(h, output_type);
+  if (!o) {
     throw py::type_error(std::string(what) + ": expected an Output (Solver.make_output()), got " +
                          std::string(py::str(py::type::handle_of(h).attr("__name__"))));
   }
-  return h.cast<Output&>();
+  return *o;
 }
 
 /// Solver.step(): step(input, output) or step(torso_position, torso_velocity, left, right,
@@ -1123,12 +1163,14 @@ PyObject* solver_step(PyObject* self, PyObject* const* args, Py_ssize_t nargs,
     Solver& sv = ps.solver();
     static const char* const io_names[] = {"input", "output"};
     py::handle io[2] = {};
-    const bool io_form = (nargs == 0 || (nargs <= 2 && py::isinstance<Input>(args[0]))) &&
+    const bool io_form = (nargs == 0 || (nargs <= 2 && bound<Input>(args[0], input_type))) &&
                          match_arguments(io_names, args, nargs, kwnames, io);
+    const Input* given = io_form && io[0] ? bound<Input>(io[0], input_type) : nullptr;
     if (io_form && io[0]) {
+      if (!given) throw py::type_error("step(input, output): 'input' is not an Input");
       if (!io[1]) throw py::type_error("step(input, output): 'output' missing");
-      const eacik::StepStatus st = sv.step(io[0].cast<const Input&>(), output_of(io[1], "output"));
-      return py::cast(st).release().ptr();
+      const eacik::StepStatus st = sv.step(*given, output_of(io[1], "output"));
+      return status_object(st);
     }
     static const char* const names[] = {"torso_position", "torso_velocity", "left",      "right",
                                         "left_twist",     "right_twist",    "secondary", "out"};
@@ -1204,6 +1246,9 @@ void bind_solvers(py::module_& m) {
       m, "Solver",
       "The interface every dual-arm solver offers (EacIk, ZnnIk, DlsIk; sizes at run time). "
       "Not thread-safe: one solver per thread.");
+  input_type.set<Input>();
+  output_type.set<Output>();
+  reference_type.set<Reference>();
   add_step(s);
   s.def("run", &run_path, "torso_position"_a, "torso_velocity"_a, "left_position"_a,
         "left_rotation"_a, "right_position"_a, "right_rotation"_a,
