@@ -153,9 +153,24 @@ class PySolver {
   const Solver& solver() const { return *solver_; }
   Input& scratch() { return in_; }
 
+  /// An Output for step() to return: one it returned before that nobody holds any more (its
+  /// reference count back to 1, no view of it alive), else a new one. A loop that drops each
+  /// result allocates nothing, and one that keeps the last result alternates between two.
+  py::handle output_to_return() {
+    for (py::object& o : returned_) {
+      if (o && Py_REFCNT(o.ptr()) == 1) return o;
+    }
+    py::object& slot = returned_[next_];
+    next_ = 1 - next_;
+    slot = py::cast(solver_->make_output());
+    return slot;
+  }
+
  private:
   std::unique_ptr<Solver> solver_;
   Input in_;
+  std::array<py::object, 2> returned_;
+  int next_ = 0;
 };
 
 struct PyEacIk : PySolver {
@@ -1199,9 +1214,9 @@ PyObject* solver_step(PyObject* self, PyObject* const* args, Py_ssize_t nargs,
       sv.step(in, output_of(a[7], "out"));
       return a[7].inc_ref().ptr();
     }
-    Output o = sv.make_output();
-    sv.step(in, o);
-    return py::cast(std::move(o)).release().ptr();
+    const py::handle o = ps.output_to_return();
+    sv.step(in, *bound<Output>(o, output_type));
+    return o.inc_ref().ptr();
   } catch (...) {
     translate_exception();
     return nullptr;

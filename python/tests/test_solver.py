@@ -170,6 +170,26 @@ def test_step_call_forms_and_argument_errors(model, topo):
     assert np.array_equal(ik.step(big, qbd, left, right).command_position, ref.command_position)
 
 
+def test_returned_outputs_are_never_shared_while_held(model, topo):
+    ik = eacik.ZnnIk(model, topo)
+    start(ik)
+    kept, views, diags = [], [], []
+    for i in range(6):
+        o = ik.step(*inputs(i))
+        if i % 2 == 0:
+            kept.append((o, o.command_position.copy()))
+        views.append((o.command_velocity, o.command_velocity.copy()))  # a view holds its Output
+        diags.append((o.diagnostics, o.diagnostics.eps.copy()))
+        ik.step(*inputs(i))  # its result dropped at once: free to be written again
+    for o, value in kept:
+        assert np.array_equal(o.command_position, value)
+    for view, value in views:
+        assert np.array_equal(view, value)
+    for d, value in diags:
+        assert np.array_equal(d.eps, value)
+    assert len({id(o) for o, _ in kept}) == len(kept)
+
+
 def test_four_by_four_pose_and_conversions(model, topo):
     ik = eacik.EacIk(model, topo)
     start(ik)
