@@ -1,0 +1,92 @@
+// Throughput across many robots: N independent solvers stepped one period each per iteration, as a
+// simulator farm for learning runs them, on 1 and 2 threads (each thread steps its share of the N
+// solvers, built before the timed loop). items_per_second is periods per second over all threads;
+// bytes_per_solver (one thread only) is one solver's memory, its object and its heap blocks
+// (glibc's mallinfo2 over 64 copies). EAC-IK with the recommended parameters on the Section 4 path,
+// fixed (PaperEacIk) and run-time (DynamicEacIk) sizes.
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "bench_common.hpp"
+
+namespace {
+
+using eacik_bench::PathRunner;
+
+// One solver's bytes: the object and what it allocates, measured over copies of `proto`.
+template <typename Solver>
+double solver_bytes(const Solver& proto) {
+  constexpr int kCopies = 64;
+  const std::size_t before = mallinfo2().uordblks;
+  std::vector<Solver> copies;
+  copies.reserve(kCopies);  // the vector's block holds the objects themselves
+  for (int i = 0; i < kCopies; ++i) copies.push_back(proto);
+  const std::size_t after = mallinfo2().uordblks;
+  return double(after - before) / kCopies;
+}
+
+template <typename Solver>
+void BM_Throughput(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto threads = static_cast<std::size_t>(state.threads());
+  const auto index = static_cast<std::size_t>(state.thread_index());
+  // This thread's share of the farm: solvers index, index + threads, ...
+  const std::size_t share = n / threads + (index < n % threads ? 1 : 0);
+  const PathRunner<Solver> proto(eacik_bench::paper_scenario(), eacik::SolverParams::recommended());
+  std::vector<PathRunner<Solver>> farm(share, proto);
+  for (auto _ : state) {
+    for (PathRunner<Solver>& r : farm) {
+      benchmark::DoNotOptimize(r.step());
+      if (r.advance()) r.restart();
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * share));
+  state.counters["solvers"] = benchmark::Counter(double(n), benchmark::Counter::kAvgThreads);
+  if (threads == 1) {
+    // mallinfo2 sees the main arena only, where a lone thread allocates.
+    PathRunner<Solver> probe = proto;
+    state.counters["bytes_per_solver"] = solver_bytes(probe.solver());
+  }
+}
+
+void BM_Throughput_fixed(benchmark::State& s) {
+  BM_Throughput<eacik::PaperEacIk>(s);
+}
+void BM_Throughput_dynamic(benchmark::State& s) {
+  BM_Throughput<eacik::DynamicEacIk>(s);
+}
+// Two threads from 16 solvers on: with one, a thread would idle.
+BENCHMARK(BM_Throughput_fixed)
+    ->Name("BM_Throughput/fixed")
+    ->Arg(1)
+    ->Arg(16)
+    ->Arg(256)
+    ->Arg(4096)
+    ->UseRealTime();
+BENCHMARK(BM_Throughput_fixed)
+    ->Name("BM_Throughput/fixed")
+    ->Arg(16)
+    ->Arg(256)
+    ->Arg(4096)
+    ->Threads(2)
+    ->UseRealTime();
+BENCHMARK(BM_Throughput_dynamic)
+    ->Name("BM_Throughput/dynamic")
+    ->Arg(1)
+    ->Arg(16)
+    ->Arg(256)
+    ->Arg(4096)
+    ->UseRealTime();
+BENCHMARK(BM_Throughput_dynamic)
+    ->Name("BM_Throughput/dynamic")
+    ->Arg(16)
+    ->Arg(256)
+    ->Arg(4096)
+    ->Threads(2)
+    ->UseRealTime();
+
+}  // namespace
