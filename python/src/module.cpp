@@ -271,19 +271,11 @@ std::pair<Tip, Tip> kinematics_pass(const Kinematics& kin, py::handle qb, py::ha
   return tips;
 }
 
-// A read-only or writable view property of an Eigen member of T.
+// A read-only view property of an Eigen member of T (writable ones: raw_vector_property).
 template <typename T, typename M>
-void view_property(py::class_<T>& c, const char* name, M T::*member, bool writable,
-                   const char* doc) {
-  if (writable) {
-    c.def_property(
-        name, [member](py::object self) { return view(self.cast<T&>().*member, self, true); },
-        [member, name](T& self, py::handle value) { read_vector(value, self.*member, name); }, doc);
-  } else {
-    c.def_property_readonly(
-        name, [member](py::object self) { return view(self.cast<T&>().*member, self, false); },
-        doc);
-  }
+void view_property(py::class_<T>& c, const char* name, M T::*member, const char* doc) {
+  c.def_property_readonly(
+      name, [member](py::object self) { return view(self.cast<T&>().*member, self, false); }, doc);
 }
 
 void bind_params(py::module_& m) {
@@ -378,9 +370,10 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::RecoveryParams, stall_error, "a stall needs max eps above this [w]")
       .EACIK_FIELD(eacik::RecoveryParams, progress,
                    "a fall of the error by this fraction is progress")
-      .EACIK_FIELD(eacik::RecoveryParams, retreat_gain, "joint-space gain toward the posture [1/s]")
+      .EACIK_FIELD(eacik::RecoveryParams, retreat_gain,
+                   "joint-space gain of the retreat toward the last tracking configuration [1/s]")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_tolerance,
-                   "the retreat ends with every joint this close to the posture [rad] or [m]")
+                   "the retreat ends with every joint this close to its target [rad] or [m]")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_time, "... or after this long [s]")
       .def("__repr__",
            repr("RecoveryParams", {"enabled", "stall_time", "stall_error", "progress",
@@ -805,14 +798,13 @@ void bind_step_types(py::module_& m) {
 
   py::class_<Diagnostics> diag(m, "Diagnostics",
                                "Diagnostics of a period, at the IK state at its start.");
-  view_property(diag, "e1", &Diagnostics::e1, false,
-                "left pose error E1 (6,) ([m], [rad]; base frame)");
-  view_property(diag, "e2", &Diagnostics::e2, false, "right pose error E2 (6,)");
-  view_property(diag, "e12", &Diagnostics::e12, false, "synchronization error E12 = E1 - E2 (6,)");
-  view_property(diag, "eps", &Diagnostics::eps, false, "weighted norms eps1, eps2, eps3 (3,) [w]");
-  view_property(diag, "lambda_", &Diagnostics::lambda, false,
+  view_property(diag, "e1", &Diagnostics::e1, "left pose error E1 (6,) ([m], [rad]; base frame)");
+  view_property(diag, "e2", &Diagnostics::e2, "right pose error E2 (6,)");
+  view_property(diag, "e12", &Diagnostics::e12, "synchronization error E12 = E1 - E2 (6,)");
+  view_property(diag, "eps", &Diagnostics::eps, "weighted norms eps1, eps2, eps3 (3,) [w]");
+  view_property(diag, "lambda_", &Diagnostics::lambda,
                 "competition weights (3,) [-] (also getattr(d, 'lambda'))");
-  view_property(diag, "cost", &Diagnostics::cost, false, "V (3,) [w]");
+  view_property(diag, "cost", &Diagnostics::cost, "V (3,) [w]");
   diag.attr("lambda") = diag.attr("lambda_");
   diag.def_readonly("min_eigenvalue", &Diagnostics::min_eigenvalue,
                     "smallest eigenvalue of the matrix the law inverts [-]")
@@ -859,9 +851,9 @@ void bind_step_types(py::module_& m) {
             return copy(T);
           },
           "The pose as a 4x4 homogeneous matrix.");
-  view_property(ref, "position", &Reference::position, true, "(3,) [m]");
-  view_property(ref, "linear_velocity", &Reference::linear_velocity, true, "(3,) [m/s]");
-  view_property(ref, "angular_velocity", &Reference::angular_velocity, true, "(3,) [rad/s]");
+  raw_vector_property(ref, "position", &Reference::position, "(3,) [m]");
+  raw_vector_property(ref, "linear_velocity", &Reference::linear_velocity, "(3,) [m/s]");
+  raw_vector_property(ref, "angular_velocity", &Reference::angular_velocity, "(3,) [rad/s]");
   ref.def_property(
       "rotation", [](py::object s) { return view(s.cast<Reference&>().rotation, s, true); },
       [](Reference& r, py::handle R) {
@@ -904,14 +896,13 @@ void bind_step_types(py::module_& m) {
       m, "Output",
       "The command for the next period and what produced it; arrays are read-only views "
       "(copy them to keep values across steps that reuse this Output).");
-  view_property(out, "command_position", &Output::command_position, false,
+  view_property(out, "command_position", &Output::command_position,
                 "shaped theta_c (n,) [rad] or [m]");
-  view_property(out, "command_velocity", &Output::command_velocity, false,
+  view_property(out, "command_velocity", &Output::command_velocity,
                 "shaped theta_c' (n,) [rad/s] or [m/s]");
-  view_property(out, "ik_position", &Output::ik_position, false,
+  view_property(out, "ik_position", &Output::ik_position,
                 "unshaped IK theta at the end of the period (n,)");
-  view_property(out, "ik_velocity", &Output::ik_velocity, false,
-                "mean IK rate over the period (n,)");
+  view_property(out, "ik_velocity", &Output::ik_velocity, "mean IK rate over the period (n,)");
   out.def_property_readonly(
          "status",
          [](const Output& o) { return py::reinterpret_steal<py::object>(status_object(o.status)); },
@@ -1199,9 +1190,8 @@ PyObject* solver_step(PyObject* self, PyObject* const* args, Py_ssize_t nargs,
     for (int i = 0; i < 4; ++i) {
       if (!a[i]) throw py::type_error(std::string("step(): missing argument '") + names[i] + "'");
     }
-    const py::handle none = py::none();
     for (auto& h : a) {
-      if (!h) h = none;
+      if (!h) h = Py_None;  // borrowed, as the arguments are
     }
     Input& in = ps.scratch();
     read_vector(a[0], in.torso_position, "torso_position");

@@ -247,13 +247,16 @@ class SaturatedSolve {
         const Scalar fit = (s_min > s_max || !(s_max >= Scalar(0)) || s_min > Scalar(1))
                                ? Scalar(0)
                                : std::min(s_max, Scalar(1));
+        // The bound the critical joint crosses (or the nearer one, when neither is crossed at
+        // this scale): where it is held, and what sets the scale.
+        const bool up =
+            critical >= 0 && (rate[critical] > hi[critical] ||
+                              (rate[critical] >= lo[critical] && task_[critical] > Scalar(0)));
         if (fit > best[g]) {
           best[g] = fit;
-          // The bound the critical joint meets: a position bound where the box edge is inside
-          // the speed limit, (limit - theta)/h.
+          // A position bound where the box edge is inside the speed limit, (limit - theta)/h.
           best_at_position[g] =
-              critical >= 0 && std::abs(task_[critical] > Scalar(0) ? hi[critical] : lo[critical]) <
-                                   speed_[critical];
+              critical >= 0 && std::abs(up ? hi[critical] : lo[critical]) < speed_[critical];
           best_free_.segment(begin_[g], end_[g] - begin_[g]) =
               free_.segment(begin_[g], end_[g] - begin_[g]);
           best_fixed_.segment(begin_[g], end_[g] - begin_[g]) =
@@ -263,11 +266,8 @@ class SaturatedSolve {
           done[g] = true;  // nothing free is left to hold
           continue;
         }
-        // Hold the critical joint at the bound it crosses (or the nearer one, when neither is
-        // crossed at this scale).
+        // Hold the critical joint at that bound.
         free_[critical] = 0;
-        const bool up = rate[critical] > hi[critical] ||
-                        (rate[critical] >= lo[critical] && task_[critical] > Scalar(0));
         fixed_[critical] = up ? hi[critical] : lo[critical];
         int left = 0;
         for (int i = begin_[g]; i < end_[g]; ++i) left += free_[i] != Scalar(0) ? 1 : 0;
