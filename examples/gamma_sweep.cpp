@@ -7,8 +7,9 @@ int main(int argc, char** argv) {
   p.name = "gamma_sweep";
   p.description =
       "Section 4 run at SNR 15 dB (--snr) with gamma = 10, 31.6, 100, 316, 1000 for eac_paper,\n"
-      "eac_recommended, znn (znn ignores gamma: a control); mean errors at theta_c into\n"
-      "gamma_sweep.csv (gamma,method,e1p,e1a,e2p,e2a,eps3).\n";
+      "eac_recommended, znn (paper parameters) and znn_recommended (recommended parameters; the\n"
+      "two ZNN ignore gamma: controls); mean errors at theta_c into gamma_sweep.csv\n"
+      "(gamma,method,e1p,e1a,e2p,e2a,eps3).\n";
   p.param = "gamma";
   p.values = {10, 31.6, 100, 316, 1000};
   p.set = [](repro::Options& o, double v) { o.gamma = v; };

@@ -7,10 +7,14 @@ int main(int argc, char** argv) {
   p.name = "paper_simulation";
   p.description =
       "Section 4 run of the paper (docs/method.md §10): eac_paper (SolverParams::paper()),\n"
-      "eac_recommended (SolverParams::recommended()), znn and dls (paper parameters), each from a\n"
-      "static solve at t = 0. Errors against the clean reference at t + dt, at theta_c\n"
-      "(table1.csv) and at theta (table1_theta.csv); series_<method>.csv every 10th sample.\n";
+      "eac_recommended (SolverParams::recommended()), znn and dls (paper parameters),\n"
+      "znn_recommended (ZNN with SolverParams::recommended(): the same posture, limits and\n"
+      "integrator as eac_recommended) and eac_paper_substeps (the paper's EAC-IK with 10 ABM\n"
+      "sub-steps per period), each from a static solve at t = 0. Errors against the clean\n"
+      "reference at t + dt, at theta_c (table1.csv) and at theta (table1_theta.csv);\n"
+      "series_<method>.csv every 10th sample.\n";
   p.path = eacik::paper::section4;
+  p.methods.push_back(repro::MethodId::EacPaperSubsteps);
   p.defaults.out = "results/paper_simulation";
   p.table_file = "table1.csv";
   p.theta_table_file = "table1_theta.csv";

@@ -29,10 +29,14 @@ const char* name(MethodId m) {
   switch (m) {
     case MethodId::EacPaper:
       return "eac_paper";
+    case MethodId::EacPaperSubsteps:
+      return "eac_paper_substeps";
     case MethodId::EacRecommended:
       return "eac_recommended";
     case MethodId::Znn:
       return "znn";
+    case MethodId::ZnnRecommended:
+      return "znn_recommended";
     case MethodId::Dls:
       return "dls";
   }
@@ -88,8 +92,10 @@ bool parse_options(int argc, char** argv, const std::set<std::string>& allowed,
 
 /// Solver parameters of a method, with the options' gamma, gain and integrator.
 eacik::SolverParams params_for(MethodId m, const Options& o) {
-  eacik::SolverParams p = m == MethodId::EacRecommended ? eacik::SolverParams::recommended()
-                                                        : eacik::SolverParams::paper();
+  const bool recommended = m == MethodId::EacRecommended || m == MethodId::ZnnRecommended;
+  eacik::SolverParams p =
+      recommended ? eacik::SolverParams::recommended() : eacik::SolverParams::paper();
+  if (m == MethodId::EacPaperSubsteps) p.integration.substeps = p.integration.max_substeps = 10;
   p.task.gamma = o.gamma;
   p.task.gain = o.gain;
   if (o.integrator == "euler") p.integration.scheme = eacik::Integrator::Euler;
@@ -285,9 +291,11 @@ RunResult run(const RunSpec& spec) {
   using eacik::RotationVector;
   switch (spec.method) {
     case MethodId::EacPaper:
+    case MethodId::EacPaperSubsteps:
     case MethodId::EacRecommended:
       return run_repeated<eacik::EacIk<3, 8, RotationVector>>(spec);
     case MethodId::Znn:
+    case MethodId::ZnnRecommended:
       return run_repeated<eacik::ZnnIk<3, 8, RotationVector>>(spec);
     case MethodId::Dls:
       return run_repeated<eacik::DlsIk<3, 8, RotationVector>>(spec);
@@ -388,11 +396,11 @@ void write_series(const std::string& dir, const RunResult& r) {
 
 /// Prints a Table-1-style table (errors at theta_c or theta) to stdout.
 void print_table(const std::string& title, const std::vector<RunResult>& rows, bool at_command) {
-  std::printf("\n%s\n%-16s %10s %10s %10s %10s %10s %12s\n", title.c_str(), "method", "e1p [m]",
+  std::printf("\n%s\n%-19s %10s %10s %10s %10s %10s %12s\n", title.c_str(), "method", "e1p [m]",
               "e1a [rad]", "e2p [m]", "e2a [rad]", "eps3", "step [ms]");
   for (const RunResult& r : rows) {
     const Errors& e = at_command ? r.at_command : r.at_ik;
-    std::printf("%-16s %10.3e %10.3e %10.3e %10.3e %10.3e %12.5f\n", r.method.c_str(), e.e1p, e.e1a,
+    std::printf("%-19s %10.3e %10.3e %10.3e %10.3e %10.3e %12.5f\n", r.method.c_str(), e.e1p, e.e1a,
                 e.e2p, e.e2a, e.eps3, r.runtime_ms);
   }
 }
@@ -404,7 +412,7 @@ void print_statuses(const std::vector<RunResult>& rows) {
       "position-limited, damped; mean sub-steps per step:\n");
   for (const RunResult& r : rows) {
     const long n = r.status_count[0] + r.status_count[1] + r.status_count[2] + r.status_count[3];
-    std::printf("%-16s %ld / %ld / %ld / %ld; %ld, %ld, %ld; %.2f%s\n", r.method.c_str(),
+    std::printf("%-19s %ld / %ld / %ld / %ld; %ld, %ld, %ld; %.2f%s\n", r.method.c_str(),
                 r.status_count[0], r.status_count[1], r.status_count[2], r.status_count[3],
                 r.velocity_limited, r.position_limited, r.damped,
                 double(r.substeps) / double(std::max(n, 1L)),
@@ -421,7 +429,8 @@ std::string options_help(const Options& d) {
       "  --seed N          noise seed (default %u; every method gets the same noise)\n"
       "  --gain K          gain k [1/s] (default %g)\n"
       "  --integrator I    euler | abm for every method (default: each method's own:\n"
-      "                    abm for eac_paper/znn/dls, euler+substeps for eac_recommended)\n"
+      "                    abm for eac_paper/znn/dls (eac_paper_substeps: 10 sub-steps),\n"
+      "                    euler+substeps for eac_recommended/znn_recommended)\n"
       "  --eac-inverse I   min_norm (the paper's N+) | task_weighted: right inverse of N\n"
       "                    in both EAC-IK methods (default: each method's own: min_norm\n"
       "                    for eac_paper, task_weighted for eac_recommended; docs/solver.md)\n"
@@ -475,10 +484,10 @@ int table_main(int argc, char** argv, const TableProgram& p) {
     print_table("Errors at theta_c (the shaped command):", rows, true);
     print_table("Errors at theta (the IK state):", rows, false);
     if (p.drift) {
-      std::printf("\nrelative pose of the hands at theta_c:\n%-16s %12s %12s %12s %12s\n", "method",
+      std::printf("\nrelative pose of the hands at theta_c:\n%-19s %12s %12s %12s %12s\n", "method",
                   "max dp [m]", "mean dp [m]", "max da [rad]", "mean da [rad]");
       for (const RunResult& r : rows) {
-        std::printf("%-16s %12.3e %12.3e %12.3e %12.3e\n", r.method.c_str(), r.rel_p_max,
+        std::printf("%-19s %12.3e %12.3e %12.3e %12.3e\n", r.method.c_str(), r.rel_p_max,
                     r.rel_p_mean, r.rel_a_max, r.rel_a_mean);
       }
     }
@@ -542,17 +551,24 @@ int sweep_main(int argc, char** argv, const SweepProgram& p) {
     });
     std::ofstream f = open_csv(o.out, p.csv_file);
     f << p.param << ",method,e1p,e1a,e2p,e2a,eps3\n";
-    std::printf("\n%8s %-16s %10s %10s %10s %10s %10s\n", p.param, "method", "e1p [m]", "e1a [rad]",
-                "e2p [m]", "e2a [rad]", "eps3");
+    std::printf("\n%8s %-19s %10s %10s %10s %10s %10s %9s %9s %9s\n", p.param, "method", "e1p [m]",
+                "e1a [rad]", "e2p [m]", "e2a [rad]", "eps3", "vel-lim", "pos-lim", "substeps");
     for (size_t i = 0; i < rows.size(); ++i) {
       const Errors& e = rows[i].at_command;
       f << std::defaultfloat << p.values[i / per] << std::scientific << ',' << rows[i].method
         << ',';
       write_errors(f, e);
       f << '\n';
-      std::printf("%8g %-16s %10.3e %10.3e %10.3e %10.3e %10.3e\n", p.values[i / per],
-                  rows[i].method.c_str(), e.e1p, e.e1a, e.e2p, e.e2a, e.eps3);
+      const RunResult& r = rows[i];
+      const long n = r.status_count[0] + r.status_count[1] + r.status_count[2] + r.status_count[3];
+      std::printf("%8g %-19s %10.3e %10.3e %10.3e %10.3e %10.3e %9ld %9ld %9.2f\n",
+                  p.values[i / per], r.method.c_str(), e.e1p, e.e1a, e.e2p, e.e2a, e.eps3,
+                  r.velocity_limited, r.position_limited,
+                  double(r.substeps) / double(std::max(n, 1L)));
     }
+    std::printf(
+        "vel-lim, pos-lim: steps with a speed or position limit met; substeps: mean integration "
+        "sub-steps per step\n");
     std::printf("wrote %s/%s (errors at theta_c)\n", o.out.c_str(), p.csv_file);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", p.name, e.what());

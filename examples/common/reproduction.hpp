@@ -13,8 +13,15 @@ namespace repro {
 /// A reference path: pose and rates of arm kLeft / kRight at time t [s].
 using PathFn = eacik::paper::RpyReference (*)(int arm, double t);
 
-/// The methods compared.
-enum class MethodId { EacPaper, EacRecommended, Znn, Dls };
+/// The methods compared:
+/// - EacPaper: EAC-IK with SolverParams::paper() (ABM, one step per period, N+, u = 0);
+/// - EacPaperSubsteps: the same with 10 ABM sub-steps per period (integration.substeps = 10);
+/// - EacRecommended: EAC-IK with SolverParams::recommended();
+/// - Znn, Dls: the baselines with SolverParams::paper() (ABM, stacked 12-row solve, no posture);
+/// - ZnnRecommended: ZNN with SolverParams::recommended(), the same secondary input (feedforward,
+///   projected posture), limit handling, integrator (Euler, matched decay, adaptive sub-steps)
+///   as EacRecommended, and the per-arm (block-diagonal) solve.
+enum class MethodId { EacPaper, EacPaperSubsteps, EacRecommended, Znn, ZnnRecommended, Dls };
 
 /// Command-line options shared by the programs (each program accepts a subset).
 struct Options {
@@ -41,7 +48,7 @@ struct TableProgram {
   const char* theta_table_file;  ///< errors at theta
   bool drift = false;            ///< add the relative-pose drift columns
   std::vector<MethodId> methods{MethodId::EacPaper, MethodId::EacRecommended, MethodId::Znn,
-                                MethodId::Dls};
+                                MethodId::Dls, MethodId::ZnnRecommended};
 };
 
 /// main() of a TableProgram: runs p.methods along p.path from a static solve at t = 0, prints the
@@ -57,7 +64,8 @@ struct SweepProgram {
   void (*set)(Options&, double);
   Options defaults;
   const char* csv_file;  ///< in --out
-  std::vector<MethodId> methods{MethodId::EacPaper, MethodId::EacRecommended, MethodId::Znn};
+  std::vector<MethodId> methods{MethodId::EacPaper, MethodId::EacRecommended, MethodId::Znn,
+                                MethodId::ZnnRecommended};
 };
 
 /// main() of a SweepProgram (Section 4 path, errors at theta_c).
