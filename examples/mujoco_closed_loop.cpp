@@ -44,8 +44,11 @@ constexpr double kLimitMargin = 0.01;  // allowed excursion past a joint limit [
 constexpr double kBoundFactor = 2.0;   // bound = factor * (lag + sag), for pose-dependent terms
 constexpr int kRecordEvery = 10;       // periods between recorded samples
 
-enum class Method { EacPaper, EacRecommended, Znn, Dls };
-constexpr Method kMethods[] = {Method::EacPaper, Method::EacRecommended, Method::Znn, Method::Dls};
+// Znn and Dls with the paper's settings; ZnnRecommended: ZNN with SolverParams::recommended(),
+// the same integrator, posture objective and limit handling as EacRecommended.
+enum class Method { EacPaper, EacRecommended, Znn, Dls, ZnnRecommended };
+constexpr Method kMethods[] = {Method::EacPaper, Method::EacRecommended, Method::Znn, Method::Dls,
+                               Method::ZnnRecommended};
 
 const char* name(Method m) {
   switch (m) {
@@ -57,15 +60,18 @@ const char* name(Method m) {
       return "znn";
     case Method::Dls:
       return "dls";
+    case Method::ZnnRecommended:
+      return "znn_recommended";
   }
   return "unknown";
 }
 
 /// Solver parameters of a method, as the reproduction programs use them (the paper's, except
-/// EAC-IK recommended).
+/// EAC-IK and ZNN recommended).
 eacik::SolverParams params_for(Method m) {
-  return m == Method::EacRecommended ? eacik::SolverParams::recommended()
-                                     : eacik::SolverParams::paper();
+  return m == Method::EacRecommended || m == Method::ZnnRecommended
+             ? eacik::SolverParams::recommended()
+             : eacik::SolverParams::paper();
 }
 
 RpyReference circle_path(int arm, double t) {
@@ -728,6 +734,7 @@ Result run(const Case& c, const Robot& robot, const Plant& plant, unsigned seed)
     case Method::EacRecommended:
       return run_case<eacik::EacIk<3, 8, RotationVector>>(c, robot, plant, seed);
     case Method::Znn:
+    case Method::ZnnRecommended:
       return run_case<eacik::ZnnIk<3, 8, RotationVector>>(c, robot, plant, seed);
     case Method::Dls:
       return run_case<eacik::DlsIk<3, 8, RotationVector>>(c, robot, plant, seed);

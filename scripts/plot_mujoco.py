@@ -14,10 +14,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-METHODS = ["eac_paper", "eac_recommended", "znn", "dls"]
+METHODS = ["eac_paper", "eac_recommended", "znn", "dls", "znn_recommended"]
 LABELS = {"eac_paper": "EAC-IK paper", "eac_recommended": "EAC-IK recommended",
-          "znn": "ZNN", "dls": "DLS"}
-COLORS = {"eac_paper": "C0", "eac_recommended": "C1", "znn": "C2", "dls": "C3"}
+          "znn": "ZNN paper", "dls": "DLS paper", "znn_recommended": "ZNN recommended"}
+COLORS = {"eac_paper": "C0", "eac_recommended": "C1", "znn": "C2", "dls": "C3",
+          "znn_recommended": "C4"}
 PATHS = ["section4", "circle", "transport"]
 
 
