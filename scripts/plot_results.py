@@ -18,10 +18,11 @@ except ImportError:
           "(apt-get install python3-matplotlib)")
     sys.exit(0)
 
-METHODS = ["eac_paper", "eac_recommended", "znn", "dls"]
+METHODS = ["eac_paper", "eac_recommended", "znn", "dls", "znn_recommended"]
 LABELS = {"eac_paper": "EAC-IK (paper: u = 0, ABM)", "eac_recommended": "EAC-IK (recommended)",
-          "znn": "ZNN", "dls": "DLS"}
-STYLE = {"eac_paper": "-", "eac_recommended": "-", "znn": "--", "dls": ":"}
+          "znn": "ZNN (paper: ABM, stacked, no posture)", "dls": "DLS (paper)",
+          "znn_recommended": "ZNN (recommended: Euler, per-arm, same posture)"}
+STYLE = {"eac_paper": "-", "eac_recommended": "-", "znn": "--", "dls": ":", "znn_recommended": "-."}
 
 
 def read(path):
