@@ -1,7 +1,8 @@
 // Small driver for valgrind --tool=callgrind --collect-atstart=no: runs N periods of one solver
 // (or N kinematics passes) along the Section 4 path, with collection switched on only around the
 // loop, so that instructions / N is the cost of one period.
-//   bench_callgrind eac_paper|eac_paper_euler|eac_recommended|znn|dls|kinematics [N]
+//   bench_callgrind eac_paper|eac_paper_euler|eac_paper_euler_exact|eac_recommended|znn|znn_fair|
+//                   znn_fair_posture|znn_recommended|dls|kinematics [N]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -55,7 +56,8 @@ int run_kinematics(long n) {
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
-                 "usage: %s eac_paper|eac_paper_euler|eac_recommended|znn|dls|kinematics [N]\n",
+                 "usage: %s eac_paper|eac_paper_euler|eac_paper_euler_exact|eac_recommended|znn|"
+                 "znn_fair|znn_fair_posture|znn_recommended|dls|kinematics [N]\n",
                  argv[0]);
     return 2;
   }
@@ -69,11 +71,27 @@ int main(int argc, char** argv) {
     // One evaluation per period (diagnostic).
     return run_solver<eacik::PaperEacIk>(eacik_bench::paper_euler_params(), n);
   }
+  if (std::strcmp(mode, "eac_paper_euler_exact") == 0) {
+    // The same with the exact smallest eigenvalue every period (what the certificate saves).
+    eacik::SolverParams p = eacik_bench::paper_euler_params();
+    p.eac.exact_min_eigenvalue = true;
+    return run_solver<eacik::PaperEacIk>(p, n);
+  }
   if (std::strcmp(mode, "eac_recommended") == 0) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::recommended(), n);
   }
   if (std::strcmp(mode, "znn") == 0) {
     return run_solver<eacik::ZnnIk<3, 8>>(eacik::SolverParams::paper(), n);
+  }
+  if (std::strcmp(mode, "znn_fair") == 0) {
+    // Block-diagonal, Euler with the matched decay (BM_Paired/znn_fair_over_eac_paper_euler).
+    return run_solver<eacik::ZnnIk<3, 8>>(eacik_bench::znn_fair_params(), n);
+  }
+  if (std::strcmp(mode, "znn_fair_posture") == 0) {
+    return run_solver<eacik::ZnnIk<3, 8>>(eacik_bench::znn_fair_posture_params(), n);
+  }
+  if (std::strcmp(mode, "znn_recommended") == 0) {
+    return run_solver<eacik::ZnnIk<3, 8>>(eacik::SolverParams::recommended(), n);
   }
   if (std::strcmp(mode, "dls") == 0) {
     return run_solver<eacik::DlsIk<3, 8>>(eacik::SolverParams::paper(), n);

@@ -44,6 +44,25 @@ inline eacik::SolverParams paper_euler_params() {
   return p;
 }
 
+/// The fair ZNN against the paper's law on Euler: the two arms' 6-row blocks solved apart,
+/// explicit Euler with the matched decay, the paper's other settings (limits among them).
+inline eacik::SolverParams znn_fair_params() {
+  eacik::SolverParams p = paper_euler_params();
+  p.znn.block_diagonal = true;
+  p.integration.matched_decay = true;
+  return p;
+}
+
+/// The fair ZNN with the recommended posture regulation (secondary.posture_gain), the one to
+/// set against the recommended EAC-IK step. Its own task rows carry the reference feedforward
+/// a_k, so secondary.feedforward stays off: it would add a second per-arm solve of the same
+/// motion.
+inline eacik::SolverParams znn_fair_posture_params() {
+  eacik::SolverParams p = znn_fair_params();
+  p.secondary.posture_gain = eacik::SolverParams::recommended().secondary.posture_gain;
+  return p;
+}
+
 /// A generated robot: 3-joint torso (z, y, x), two serial arms of `na` joints with alternating
 /// axes (z, x, y, ...) and 0.1-0.15 m links, following a 3 cm circle (period 4 s) around the tool
 /// pose of a bent start posture, with the Section 4 torso motion.

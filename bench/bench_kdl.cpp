@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "bench_kinematics_path.hpp"
 #include "bench_paired.hpp"
 #include "kdl_tree.hpp"
 
@@ -120,14 +121,70 @@ class KdlAlongPath {
   std::size_t i_ = 0;
 };
 
+// KDL's kinematics pass along the joint path of BM_Kinematics (bench_kinematics_path.hpp), one per
+// call: TreeFkSolverPos_recursive and TreeJntToJacSolver for both tips, the same work as one
+// DualArmKinematics::compute (FK and both Jacobians). The neck joints stay at zero.
+class KdlKinematicsAlongPath {
+ public:
+  explicit KdlKinematicsAlongPath(const urdf::ModelInterface& parsed)
+      : path_(eacik_bench::paper_joint_path()),
+        tree_(kdl_tree(parsed)),
+        fk_(tree_),
+        jac_solver_(tree_),
+        q_(tree_.getNrOfJoints()),
+        J_{KDL::Jacobian(tree_.getNrOfJoints()), KDL::Jacobian(tree_.getNrOfJoints())} {
+    const eacik::PaperKinematics kin(eacik_bench::paper_scenario().model,
+                                     eacik_bench::paper_scenario().topo);
+    for (const auto& n : kin.torso_names()) torso_col_.push_back(q_nr(tree_, n));
+    for (int k = 0; k < 2; ++k) {
+      for (const auto& n : kin.arm_names(k)) arm_col_[k].push_back(q_nr(tree_, n));
+    }
+    q_.data.setZero();
+  }
+  void operator()() {
+    const eacik_bench::JointSample& x = path_[i_];
+    for (int c = 0; c < 3; ++c) q_(torso_col_[c]) = x.qb[c];
+    for (int i = 0; i < 8; ++i) {
+      q_(arm_col_[0][i]) = x.q1[i];
+      q_(arm_col_[1][i]) = x.q2[i];
+    }
+    for (int k = 0; k < 2; ++k) {
+      fk_.JntToCart(q_, pose_[k], tips_[k]);
+      jac_solver_.JntToJac(q_, J_[k], tips_[k]);
+    }
+    benchmark::DoNotOptimize(pose_.data());
+    benchmark::DoNotOptimize(J_[0].data.data());
+    benchmark::DoNotOptimize(J_[1].data.data());
+    benchmark::ClobberMemory();
+    if (++i_ == path_.size()) i_ = 0;
+  }
+
+ private:
+  const std::vector<eacik_bench::JointSample>& path_;
+  const std::vector<std::string> tips_{"left_tool", "right_tool"};
+  const KDL::Tree tree_;
+  KDL::TreeFkSolverPos_recursive fk_;
+  KDL::TreeJntToJacSolver jac_solver_;
+  std::vector<int> torso_col_, arm_col_[2];
+  KDL::JntArray q_;
+  std::array<KDL::Frame, 2> pose_;
+  std::array<KDL::Jacobian, 2> J_;
+  std::size_t i_ = 0;
+};
+
+// urdfdom's parse of the shipped model (null when urdfdom cannot parse it).
+urdf::ModelInterfaceSharedPtr parsed_model() {
+  std::ifstream file(std::string(EACIK_MODEL_DIR) + "/humanoid_upper_body_22dof.urdf");
+  std::stringstream xml;
+  xml << file.rdbuf();
+  return urdf::parseURDF(xml.str());
+}
+
 // Runs `body(kdl)` with KDL's period on urdfdom's parse of the shipped model, or skips the
 // benchmark when urdfdom cannot parse it.
 template <typename Body>
 void with_kdl(benchmark::State& state, Body&& body) {
-  std::ifstream file(std::string(EACIK_MODEL_DIR) + "/humanoid_upper_body_22dof.urdf");
-  std::stringstream xml;
-  xml << file.rdbuf();
-  const auto parsed = urdf::parseURDF(xml.str());
+  const auto parsed = parsed_model();
   if (!parsed) {
     state.SkipWithError("urdfdom could not parse the model");
     return;
@@ -148,8 +205,9 @@ BENCHMARK(BM_KdlTreeIkVelWdls_paper22)->Name("BM_KdlTreeIkVelWdls/paper22");
 void paired_kdl(benchmark::State& state, const eacik::SolverParams& params) {
   with_kdl(state, [&](KdlAlongPath& kdl) {
     eacik_bench::PathRunner<eacik::PaperEacIk> eac(eacik_bench::paper_scenario(), params);
+    // 1000 EAC-IK periods (1-4 ms) against 100 of KDL's (2-7 ms).
     eacik_bench::paired(
-        state, [&] { eacik_bench::step_once(eac); }, kdl);
+        state, [&] { eacik_bench::step_once(eac); }, kdl, 1000, 100);
   });
 }
 void BM_Paired_kdl(benchmark::State& s) {
@@ -158,7 +216,23 @@ void BM_Paired_kdl(benchmark::State& s) {
 void BM_Paired_kdl_euler(benchmark::State& s) {
   paired_kdl(s, eacik_bench::paper_euler_params());  // the paper's law, one evaluation
 }
-BENCHMARK(BM_Paired_kdl)->Name("BM_Paired/kdl_over_eac_paper")->Iterations(1000);
-BENCHMARK(BM_Paired_kdl_euler)->Name("BM_Paired/kdl_over_eac_paper_euler")->Iterations(1000);
+BENCHMARK(BM_Paired_kdl)->Name("BM_Paired/kdl_over_eac_paper")->Iterations(300);
+BENCHMARK(BM_Paired_kdl_euler)->Name("BM_Paired/kdl_over_eac_paper_euler")->Iterations(300);
+
+// KDL's FK and both Jacobians against eacik's kinematics pass, timed in alternation on the same
+// joint path: ratio = KDL / eacik.
+void BM_Paired_kdl_kinematics(benchmark::State& state) {
+  const auto parsed = parsed_model();
+  if (!parsed) {
+    state.SkipWithError("urdfdom could not parse the model");
+    return;
+  }
+  KdlKinematicsAlongPath kdl(*parsed);
+  eacik_bench::KinematicsAlongPath ours;
+  eacik_bench::paired(state, ours, kdl, 1000, 100);  // 0.3-0.8 ms against 0.6-1 ms
+}
+BENCHMARK(BM_Paired_kdl_kinematics)
+    ->Name("BM_Paired/kdl_kinematics_over_kinematics")
+    ->Iterations(1000);
 
 }  // namespace

@@ -3,58 +3,13 @@
 // that path, precomputed, so the work is the kinematics pass that one EAC-IK evaluation needs.
 #include <benchmark/benchmark.h>
 
-#include <vector>
-
 #include "bench_common.hpp"
+#include "bench_kinematics_path.hpp"
 #include "bench_paired.hpp"
 
 namespace {
 
-struct JointSample {
-  eacik::PaperKinematics::TorsoVector qb;
-  eacik::PaperKinematics::ArmVector q1, q2;
-};
-
-const std::vector<JointSample>& paper_joint_path() {
-  static const std::vector<JointSample> path = [] {
-    const eacik_bench::Scenario& s = eacik_bench::paper_scenario();
-    eacik_bench::PathRunner<eacik::PaperEacIk> run(s, eacik::SolverParams::paper());
-    std::vector<JointSample> out(s.path.size());
-    for (std::size_t i = 0; i < s.path.size(); ++i) {
-      out[i].qb = s.path[i].torso_position;
-      out[i].q1 = run.solver().position().head<8>();
-      out[i].q2 = run.solver().position().tail<8>();
-      run.step();
-      run.advance();
-    }
-    return out;
-  }();
-  return path;
-}
-
-// One kinematics pass per call, along the precomputed joint path.
-class KinematicsAlongPath {
- public:
-  KinematicsAlongPath()
-      : path_(paper_joint_path()),
-        kin_(eacik_bench::paper_scenario().model, eacik_bench::paper_scenario().topo),
-        l_(kin_.make_tip(0)),
-        r_(kin_.make_tip(1)) {}
-  void operator()() {
-    const JointSample& q = path_[i_];
-    kin_.compute(q.qb, q.q1, q.q2, l_, r_);
-    benchmark::DoNotOptimize(l_.jacobian.data());
-    benchmark::DoNotOptimize(r_.jacobian.data());
-    benchmark::ClobberMemory();
-    if (++i_ == path_.size()) i_ = 0;
-  }
-
- private:
-  const std::vector<JointSample>& path_;
-  const eacik::PaperKinematics kin_;
-  eacik::PaperKinematics::Tip l_, r_;
-  std::size_t i_ = 0;
-};
+using eacik_bench::KinematicsAlongPath;
 
 void BM_Kinematics_paper22(benchmark::State& state) {
   KinematicsAlongPath kinematics;

@@ -25,12 +25,15 @@ void step_once(PathRunner<Solver>& run) {
 }
 
 /// Calls one workload of each kind per call of the functors: `den()` and `num()`. Each benchmark
-/// iteration times `block` calls of den, then `block` calls of num (steady_clock, about a
-/// millisecond in all, so both fall in one state of the machine). Counters: den_ns and num_ns,
-/// the medians over the iterations of the time per call [ns], and ratio, the median over the
-/// iterations of num / den [-]. Run it with a fixed iteration count.
+/// iteration times `block` calls of den, then `num_block` calls of num (`block` when 0;
+/// steady_clock, about a millisecond in all, so both fall in one state of the machine). Counters:
+/// den_ns and num_ns, the medians over the iterations of the time per call [ns], and ratio, the
+/// median over the iterations of num / den [-]. Run it with a fixed iteration count. A longer
+/// block for the cheaper side keeps its first calls after the other side's block, with cold
+/// caches, from weighing on its time per call (KDL's period is 15-40 times eacik's).
 template <typename Den, typename Num>
-void paired(benchmark::State& state, Den&& den, Num&& num, int block = 100) {
+void paired(benchmark::State& state, Den&& den, Num&& num, int block = 100, int num_block = 0) {
+  if (num_block <= 0) num_block = block;
   using clock = std::chrono::steady_clock;
   std::vector<double> den_ns, num_ns, ratio;
   const auto n = static_cast<std::size_t>(state.max_iterations);
@@ -41,10 +44,10 @@ void paired(benchmark::State& state, Den&& den, Num&& num, int block = 100) {
     const auto t0 = clock::now();
     for (int i = 0; i < block; ++i) den();
     const auto t1 = clock::now();
-    for (int i = 0; i < block; ++i) num();
+    for (int i = 0; i < num_block; ++i) num();
     const auto t2 = clock::now();
     const double a = std::chrono::duration<double, std::nano>(t1 - t0).count() / block;
-    const double b = std::chrono::duration<double, std::nano>(t2 - t1).count() / block;
+    const double b = std::chrono::duration<double, std::nano>(t2 - t1).count() / num_block;
     den_ns.push_back(a);
     num_ns.push_back(b);
     ratio.push_back(b / a);

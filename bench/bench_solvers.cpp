@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -100,6 +101,52 @@ BENCHMARK(BM_Paired_pece_over_euler)
     ->Iterations(2000);
 BENCHMARK(BM_Paired_znn_euler)->Name("BM_Paired/znn_euler_over_eac_paper_euler")->Iterations(2000);
 
+// Two solvers along the path, timed in alternation: ratio = Num / Den.
+template <typename Den, typename Num>
+void paired_solvers(benchmark::State& state, const eacik::SolverParams& den,
+                    const eacik::SolverParams& num) {
+  PathRunner<Den> d(eacik_bench::paper_scenario(), den);
+  PathRunner<Num> n(eacik_bench::paper_scenario(), num);
+  eacik_bench::paired(
+      state, [&] { eacik_bench::step_once(d); }, [&] { eacik_bench::step_once(n); });
+}
+// Fair baselines. ZNN as a careful engineer would run it against the paper's law on Euler: the two
+// arms' 6-row blocks solved apart, explicit Euler with the matched decay, the same limits
+// (znn_fair_params); against the recommended step, the same with the recommended posture
+// regulation (znn_fair_posture_params), and, for reference, ZNN with every recommended parameter
+// (feedforward, adaptive sub-steps and the retreat out of limit traps too).
+void BM_Paired_znn_fair(benchmark::State& s) {
+  paired_with_eac<eacik::ZnnIk<3, 8>>(s, eacik_bench::znn_fair_params(),
+                                      eacik_bench::paper_euler_params());
+}
+void BM_Paired_recommended_over_znn(benchmark::State& s) {
+  paired_solvers<eacik::ZnnIk<3, 8>, eacik::PaperEacIk>(s, eacik_bench::znn_fair_posture_params(),
+                                                        eacik::SolverParams::recommended());
+}
+void BM_Paired_recommended_over_znn_recommended(benchmark::State& s) {
+  paired_solvers<eacik::ZnnIk<3, 8>, eacik::PaperEacIk>(s, eacik::SolverParams::recommended(),
+                                                        eacik::SolverParams::recommended());
+}
+BENCHMARK(BM_Paired_znn_fair)->Name("BM_Paired/znn_fair_over_eac_paper_euler")->Iterations(2000);
+BENCHMARK(BM_Paired_recommended_over_znn)
+    ->Name("BM_Paired/eac_recommended_over_znn_fair")
+    ->Iterations(2000);
+BENCHMARK(BM_Paired_recommended_over_znn_recommended)
+    ->Name("BM_Paired/eac_recommended_over_znn_recommended")
+    ->Iterations(2000);
+
+// What the exact smallest eigenvalue of the reported evaluation costs: the paper's law on Euler
+// with eac.exact_min_eigenvalue against the certificate alone (the default): ratio = exact /
+// certificate.
+void BM_Paired_exact_eigenvalue(benchmark::State& s) {
+  eacik::SolverParams exact = eacik_bench::paper_euler_params();
+  exact.eac.exact_min_eigenvalue = true;
+  paired_with_eac<eacik::PaperEacIk>(s, exact, eacik_bench::paper_euler_params());
+}
+BENCHMARK(BM_Paired_exact_eigenvalue)
+    ->Name("BM_Paired/eac_paper_euler_exact_over_certified")
+    ->Iterations(2000);
+
 // The limit-aware solve against limits applied after the solve (the paper's way), timed in
 // alternation: on the Section 4 path, where no limit binds, and on the same path with every joint
 // capped at 0.3 rad/s, where speed limits bind in most periods.
@@ -168,9 +215,11 @@ void time_counters(benchmark::State& state, std::vector<double>& ns) {
 template <typename Solver>
 void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
   PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
-  std::vector<double> ns;
+  std::vector<double> ns, free_ns, limited_ns;
   double substeps = 0, substepped = 0, rank_trigger = 0, error_trigger = 0;
   ns.reserve(static_cast<std::size_t>(eacik_bench::kPathSteps) * 4);
+  free_ns.reserve(ns.capacity());
+  limited_ns.reserve(ns.capacity());
   for (auto _ : state) {
     state.PauseTiming();
     run.restart();
@@ -182,6 +231,11 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
       const auto t1 = std::chrono::steady_clock::now();
       ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
       const auto& d = run.output().diagnostics;
+      // Periods where a limit shaped the solve or the rates (the limit-aware solve's extra
+      // passes, the retreat) apart from the others.
+      const bool limited = d.saturated > 0 || d.flags.velocity_limited ||
+                           d.flags.position_limited || d.flags.task_scaled || d.flags.retreating;
+      (limited ? limited_ns : free_ns).push_back(ns.back());
       substeps += d.substeps;
       substepped += d.substeps > params.integration.substeps ? 1 : 0;
       // How often each condition of step()'s adaptive sub-stepping holds at the start of the
@@ -194,6 +248,19 @@ void worst_case(benchmark::State& state, const eacik::SolverParams& params) {
   if (ns.empty()) return;
   const double n = static_cast<double>(ns.size());
   time_counters(state, ns);
+  // Median and p99 of the periods no limit touched and of those a limit shaped [ns], and the
+  // fraction of the latter.
+  const auto nearest_rank = [](std::vector<double>& v, double q) {
+    if (v.empty()) return 0.0;
+    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    const std::size_t k = std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  };
+  state.counters["free_p50_ns"] = nearest_rank(free_ns, 0.50);
+  state.counters["free_p99_ns"] = nearest_rank(free_ns, 0.99);
+  state.counters["limited_p50_ns"] = nearest_rank(limited_ns, 0.50);
+  state.counters["limited"] = static_cast<double>(limited_ns.size()) / n;
   state.counters["substeps"] = substeps / n;
   state.counters["substepped"] = substepped / n;        // periods with more than `substeps`
   state.counters["rank_trigger"] = rank_trigger / n;    // sigma_min(N) < substep_singular
@@ -221,6 +288,41 @@ void BM_TimingReference_spin(benchmark::State& state) {
   }
   time_counters(state, ns);
 }
+
+// Per-period latency of every method on the Section 4 path and on the limit-binding path
+// (slow_joints: every joint capped at 0.3 rad/s): worst_case's counters, with p99 / p50 and
+// max / p50 (p99_over_p50, max_over_p50).
+template <typename Solver>
+void latency(benchmark::State& state, const eacik::SolverParams& params) {
+  worst_case<Solver>(state, params);
+  const double p50 = state.counters["p50_ns"];
+  if (p50 > 0) {
+    state.counters["p99_over_p50"] = state.counters["p99_ns"] / p50;
+    state.counters["max_over_p50"] = state.counters["max_ns"] / p50;
+  }
+}
+template <typename Solver>
+void register_latency(const char* method, const eacik::SolverParams& params) {
+  for (const bool binding : {false, true}) {
+    const std::string name =
+        std::string("BM_PeriodLatency/") + method + (binding ? "/binding" : "/section4");
+    const eacik::SolverParams p = binding ? slow_joints(params) : params;
+    benchmark::RegisterBenchmark(name.c_str(), [p](benchmark::State& s) { latency<Solver>(s, p); })
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+[[maybe_unused]] const bool latency_registered = [] {
+  register_latency<eacik::PaperEacIk>("eac_paper", eacik::SolverParams::paper());
+  register_latency<eacik::PaperEacIk>("eac_paper_euler", eacik_bench::paper_euler_params());
+  register_latency<eacik::PaperEacIk>("eac_recommended", eacik::SolverParams::recommended());
+  register_latency<eacik::ZnnIk<3, 8>>("znn_paper", eacik::SolverParams::paper());
+  register_latency<eacik::ZnnIk<3, 8>>("znn_fair", eacik_bench::znn_fair_params());
+  register_latency<eacik::ZnnIk<3, 8>>("znn_fair_posture", eacik_bench::znn_fair_posture_params());
+  register_latency<eacik::ZnnIk<3, 8>>("znn_recommended", eacik::SolverParams::recommended());
+  register_latency<eacik::DlsIk<3, 8>>("dls_paper", eacik::SolverParams::paper());
+  return true;
+}();
 
 void BM_EacIkWorstCase_paper(benchmark::State& s) {
   worst_case<eacik::PaperEacIk>(s, eacik::SolverParams::paper());

@@ -745,3 +745,65 @@ TEST(SolverLimits, FarTurnedContinuousJointKeepsTheSpeedLimit) {
 }
 
 }  // namespace
+
+namespace {
+
+// The certificate of the smallest eigenvalue (eac.exact_min_eigenvalue = false, the default)
+// changes only the reported value: along 4 s of the Section 4 path, with the paper's law on Euler
+// and with the recommended parameters (adaptive sub-steps), every command, status and sub-step
+// count is the same as with the exact value, which is reported unchanged below the certified bound
+// sigma_c = max(sigma_0, substep_singular) and as sigma_c^2 above it.
+TEST(SolverDiagnostics, CertifiedEigenvalueChangesOnlyTheReport) {
+  using S = eacik::PaperEacIk;
+  const PaperRobot& robot = PaperRobot::get();
+  SolverParams euler = SolverParams::paper();
+  euler.integration.scheme = eacik::Integrator::Euler;
+  for (const SolverParams& base : {euler, SolverParams::recommended()}) {
+    SolverParams exact_params = base;
+    exact_params.eac.exact_min_eigenvalue = true;
+    const bool adaptive = base.integration.max_substeps > base.integration.substeps;
+    const double sigma_c =
+        adaptive ? std::max(base.eac.singular_threshold, base.integration.substep_singular)
+                 : base.eac.singular_threshold;
+    S certified(robot.model, robot.topo, base), exact(robot.model, robot.topo, exact_params);
+    const S::JointVector posture = eacik::paper::comfort_posture();
+    S::ArmVector q1 = posture.head<8>(), q2 = posture.tail<8>();
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(0.0, qb, qbd);
+    const auto ref = [](int k, double t) {
+      return eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+    };
+    ASSERT_TRUE(certified.solve_static(qb, ref(0, 0.0), ref(1, 0.0), q1, q2).converged);
+    for (S* ik : {&certified, &exact}) {
+      ik->set_posture(posture);
+      ik->reset(q1, q2);
+    }
+    S::Input in = certified.make_input();
+    S::Output a = certified.make_output(), b = exact.make_output();
+    int below = 0, above = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const double t = i * base.dt;
+      eacik::paper::torso(t, in.torso_position, in.torso_velocity);
+      in.reference = {ref(0, t), ref(1, t)};
+      const StepStatus sa = certified.step(in, a), sb = exact.step(in, b);
+      ASSERT_EQ(sa, sb) << i;
+      ASSERT_EQ(a.command_position, b.command_position) << i;
+      ASSERT_EQ(a.diagnostics.substeps, b.diagnostics.substeps) << i;
+      ASSERT_EQ(a.diagnostics.damping, b.diagnostics.damping) << i;
+      const double lmin = b.diagnostics.min_eigenvalue;
+      if (a.diagnostics.min_eigenvalue == sigma_c * sigma_c &&
+          lmin != a.diagnostics.min_eigenvalue) {
+        EXPECT_GT(lmin, sigma_c * sigma_c * (1 - 1e-9)) << i;
+        ++above;
+      } else {
+        EXPECT_EQ(a.diagnostics.min_eigenvalue, lmin) << i;
+        ++below;
+      }
+    }
+    EXPECT_GT(above, 0);
+    std::cout << "[ figures  ] sigma_c = " << sigma_c << ": " << above << " periods certified, "
+              << below << " exact\n";
+  }
+}
+
+}  // namespace

@@ -234,20 +234,22 @@ void cholesky_solve_in_place(const Eigen::Matrix<Scalar, N, N>& L,
 template <typename Scalar>
 struct ReducedSolve {
   Scalar min_singular = 0;  ///< smallest eigenvalue of N N^T (= sigma_min(N)^2) [-]; without
-                            ///< `exact`, sigma_0^2 when it is larger than that
+                            ///< `exact`, the certified bound when it is larger than that
   Scalar damping = 0;       ///< mu^2 added to N N^T [-]
 };
 
 /// Smallest eigenvalue and adaptive damping of the symmetric positive semi-definite A (N N^T or
-/// N P N^T). Without `exact`, a matrix whose smallest eigenvalue is certified above sigma_0^2 gets
-/// no damping and min_singular = sigma_0^2, without the eigen-decomposition.
+/// N P N^T). Without `exact`, a matrix whose smallest eigenvalue is certified above certify^2
+/// (certify >= sigma_0; sigma_0 when not given) gets no damping and min_singular = certify^2,
+/// without the eigen-decomposition.
 template <typename Scalar>
 ReducedSolve<Scalar> reduced_damping(const Eigen::Matrix<Scalar, 3, 3>& A, Scalar sigma_0,
-                                     Scalar mu_max, bool exact) {
+                                     Scalar mu_max, bool exact, Scalar certify = Scalar(-1)) {
   using std::sqrt;
   ReducedSolve<Scalar> out;
-  if (!exact && smallest_eigenvalue_exceeds<Scalar>(A, sigma_0 * sigma_0)) {
-    out.min_singular = sigma_0 * sigma_0;
+  const Scalar c = certify < sigma_0 ? sigma_0 : certify;
+  if (!exact && smallest_eigenvalue_exceeds<Scalar>(A, c * c)) {
+    out.min_singular = c * c;
     return out;
   }
   out.min_singular = smallest_eigenvalue<Scalar>(A);

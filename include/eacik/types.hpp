@@ -208,7 +208,8 @@ struct StepDiagnostics {
   Vector3 cost = Vector3::Zero();    ///< V (eq. 9) [w]
   /// Smallest eigenvalue of the matrix the law inverts (sigma_min^2): N N^T (EAC-IK; N P N^T with
   /// the task-weighted inverse), J1k J1k^T (DLS, the smaller arm's) or S S^T (stacked DLS) [-].
-  /// EAC-IK without exact diagnostics reports sigma_0^2 when it is certified above that.
+  /// EAC-IK reports sigma_c^2 when certified above it, sigma_c = max(eac.singular_threshold,
+  /// integration.substep_singular), unless eac.exact_min_eigenvalue.
   Scalar min_eigenvalue = 0;
   Scalar damping = 0;     ///< mu^2 added in the solve [-]
   int substeps = 0;       ///< integration sub-steps used this period

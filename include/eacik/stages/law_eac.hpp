@@ -22,6 +22,9 @@ struct EacParams {
   ReducedInverse inverse = ReducedInverse::TaskWeighted;  ///< the paper's: MinimumNorm
   double singular_threshold = 1e-2;  ///< sigma_0 on sigma_min(N) for damping [-]
   double max_damping = 1e-2;         ///< mu_max of the 3x3 solve (N N^T + mu^2 I) [-]
+  /// Diagnostics report the exact sigma_min(N)^2 every period (false: only where it is below the
+  /// certified bound, max(sigma_0, integration.substep_singular), else that bound squared) [-]
+  bool exact_min_eigenvalue = false;
 
   /// Throws ParameterError naming the first bad field.
   template <typename Scalar = double>
@@ -52,6 +55,14 @@ struct EacLaw {
     template <typename Params>
     Impl(const Params& params, int na1, int na2) : p_(params.eac) {
       p_.template validate<Scalar>();
+      // The reported evaluation's eigenvalue is certified above sigma_0 (the damping's threshold)
+      // and, where the near-rank-loss sub-steps may apply, above their threshold too: a matrix
+      // certified above both needs neither the value nor a decision on it.
+      certify_ = Scalar(p_.singular_threshold);
+      if (params.integration.max_substeps > params.integration.substeps &&
+          Scalar(params.integration.substep_singular) > certify_) {
+        certify_ = Scalar(params.integration.substep_singular);
+      }
       N_.setZero(3, na1 + na2);
       Nw_.setZero(3, na1 + na2);
       B_.setZero(na1 + na2, 3);
@@ -78,6 +89,10 @@ struct EacLaw {
       }
       const Scalar sigma_0 = Scalar(p_.singular_threshold), mu_max = Scalar(p_.max_damping);
       ReducedSolve<Scalar> solve;
+      // Exact only where asked; the reported evaluation certifies against certify_, the others
+      // (not reported) against sigma_0.
+      const bool exact = t.diagnose && p_.exact_min_eigenvalue;
+      const Scalar certify = t.diagnose ? certify_ : sigma_0;
       task_rate_ = t.gain * s.cost + W_;
       Vector3 rhs = task_rate_;
       rhs.noalias() -= N * u;
@@ -96,7 +111,7 @@ struct EacLaw {
         }
         A_.noalias() = N.lazyProduct(B_);
         A_ = (Scalar(0.5) * (A_ + A_.transpose())).eval();  // N P N^T, symmetric up to rounding
-        solve = reduced_damping<Scalar>(A_, sigma_0, mu_max, t.diagnose);
+        solve = reduced_damping<Scalar>(A_, sigma_0, mu_max, exact, certify);
         A_.diagonal().array() += solve.damping;
         const Vector3 x = solve_symmetric3<Scalar>(A_, rhs);
         rate = u;
@@ -104,7 +119,7 @@ struct EacLaw {
         weighted_ = true;
       } else {
         A_ = gram3(*Nw);
-        solve = reduced_damping<Scalar>(A_, sigma_0, mu_max, t.diagnose);
+        solve = reduced_damping<Scalar>(A_, sigma_0, mu_max, exact, certify);
         A_.diagonal().array() += solve.damping;
         const Vector3 x = solve_symmetric3<Scalar>(A_, rhs);
         rate = u;
@@ -138,6 +153,7 @@ struct EacLaw {
     }
 
     EacParams p_;
+    Scalar certify_ = 0;  // the reported evaluation's certified bound on sigma_min(N) [-]
     Eigen::Matrix<Scalar, 3, Terms::kJoints> N_, Nw_;
     Eigen::Matrix<Scalar, Terms::kJoints, 3> B_;  // P N^T of the task-weighted right inverse
     Vector3 W_ = Vector3::Zero(), task_rate_ = Vector3::Zero();
