@@ -131,6 +131,14 @@ BENCHMARK(BM_Paired_znn_fair)->Name("BM_Paired/znn_fair_over_eac_paper_euler")->
 BENCHMARK(BM_Paired_recommended_over_znn)
     ->Name("BM_Paired/eac_recommended_over_znn_fair")
     ->Iterations(2000);
+// And against the fair ZNN without any posture regulation (the recommended step does more).
+void BM_Paired_recommended_over_znn_no_posture(benchmark::State& s) {
+  paired_solvers<eacik::ZnnIk<3, 8>, eacik::PaperEacIk>(s, eacik_bench::znn_fair_params(),
+                                                        eacik::SolverParams::recommended());
+}
+BENCHMARK(BM_Paired_recommended_over_znn_no_posture)
+    ->Name("BM_Paired/eac_recommended_over_znn_fair_no_posture")
+    ->Iterations(2000);
 BENCHMARK(BM_Paired_recommended_over_znn_recommended)
     ->Name("BM_Paired/eac_recommended_over_znn_recommended")
     ->Iterations(2000);

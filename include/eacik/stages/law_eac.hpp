@@ -4,6 +4,9 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+#include <limits>
+
 #include "eacik/eac.hpp"
 #include "eacik/errors.hpp"
 #include "eacik/stages/law.hpp"
@@ -59,9 +62,16 @@ struct EacLaw {
       // and, where the near-rank-loss sub-steps may apply, above their threshold too: a matrix
       // certified above both needs neither the value nor a decision on it.
       certify_ = Scalar(p_.singular_threshold);
+      const double singular = params.integration.substep_singular;
       if (params.integration.max_substeps > params.integration.substeps &&
-          Scalar(params.integration.substep_singular) > certify_) {
-        certify_ = Scalar(params.integration.substep_singular);
+          Scalar(singular) > certify_) {
+        certify_ = Scalar(singular);
+        // The sub-step test reads sqrt(certify_^2) in double: rounded up until that is not below
+        // substep_singular (a float's square can round down).
+        using std::nextafter;
+        while (std::sqrt(double(certify_ * certify_)) < singular) {
+          certify_ = nextafter(certify_, std::numeric_limits<Scalar>::infinity());
+        }
       }
       N_.setZero(3, na1 + na2);
       Nw_.setZero(3, na1 + na2);
