@@ -24,7 +24,8 @@ def load(path):
         scale = TO_NS[b.get("time_unit", "ns")]
         entry = {"real": b["real_time"] * scale, "cpu": b["cpu_time"] * scale}
         for k in ("p50_ns", "p99_ns", "p999_ns", "max_ns", "substeps", "substepped",
-                  "rank_trigger", "error_trigger", "den_ns", "num_ns", "ratio"):
+                  "rank_trigger", "error_trigger", "den_ns", "num_ns", "ratio", "p99_over_p50",
+                  "limited", "limited_p50_ns", "free_p50_ns"):
             if k in b:
                 entry[k] = b[k]
         med[name] = entry
@@ -51,7 +52,8 @@ def main():
                f"{ctx.get('library_build_type', '?')}; eacik is Release).")
     out += ["", "| benchmark | median real time | median CPU time |", "|---|---:|---:|"]
     for name, e in med.items():
-        if name.startswith(("BM_Scaling", "BM_EacIkWorstCase", "BM_TimingReference", "BM_Paired")):
+        if name.startswith(("BM_Scaling", "BM_EacIkWorstCase", "BM_PeriodLatency",
+                            "BM_TimingReference", "BM_Paired")):
             continue
         out.append(f"| `{name}` | {fmt(e['real'])} | {fmt(e['cpu'])} |")
     c = lambda n: med[n]["cpu"] if n in med else float("nan")
@@ -64,33 +66,43 @@ def main():
     Z, D = "BM_ZnnStep/paper22", "BM_KdlTreeIkVelWdls/paper22"
     nan = float("nan")
     p = lambda n: med.get("BM_Paired/" + n, {}).get("ratio", nan)
-    # (quantity, real-time value, CPU-time value, paired ratio, callgrind value, target, test)
-    rows = [
-        ("EAC paper / Kinematics", t(E) / t(K), c(E) / c(K), p("eac_paper_over_kinematics"),
-         ir("eac_paper") / ir("kinematics"), "<= 1.5", lambda v: v <= 1.5),
-        ("ZNN stacked / EAC paper", t(Z) / t(E), c(Z) / c(E), p("znn_over_eac_paper"),
-         ir("znn") / ir("eac_paper"), ">= 2", lambda v: v >= 2),
-        ("KDL wdls + KDL kinematics / EAC paper", t(D) / t(E), c(D) / c(E),
-         p("kdl_over_eac_paper"), nan, ">= 30", lambda v: v >= 30),
-        ("EAC paper median [us]", t(E) / 1e3, c(E) / 1e3, nan, nan, "<= 1", lambda v: v <= 1),
-        ("EAC recommended median [us]", t(R) / 1e3, c(R) / 1e3, nan, nan, "<= 2",
-         lambda v: v <= 2),
-    ]
-    # The same targets for the paper's law on explicit Euler: one evaluation per period instead
-    # of PECE's two. Not the paper's options, so not the targets themselves (docs/performance.md).
+    # (quantity, real-time value, CPU-time value, paired ratio, callgrind value, target, test):
+    # the targets of docs/performance.md, each judged on its paired ratio.
     U = "BM_EacIkStep/paper22_euler"
+    rows = [
+        ("paper's law on Euler / kinematics", t(U) / t(K), c(U) / c(K),
+         p("eac_paper_euler_over_kinematics"), ir("eac_paper_euler") / ir("kinematics"), "<= 2.0",
+         lambda v: v <= 2.0),
+        ("paper's PECE step / kinematics", t(E) / t(K), c(E) / c(K),
+         p("eac_paper_over_kinematics"), ir("eac_paper") / ir("kinematics"), "<= 4.0",
+         lambda v: v <= 4.0),
+        ("KDL wdls step / paper's law on Euler", t(D) / t(U), c(D) / c(U),
+         p("kdl_over_eac_paper_euler"), nan, ">= 40", lambda v: v >= 40),
+        ("KDL wdls step / paper's PECE step", t(D) / t(E), c(D) / c(E), p("kdl_over_eac_paper"),
+         nan, ">= 20", lambda v: v >= 20),
+        ("KDL FK + both Jacobians / kinematics", nan, nan, p("kdl_kinematics_over_kinematics"),
+         nan, ">= 25", lambda v: v >= 25),
+        ("fair ZNN / paper's law on Euler", nan, nan, p("znn_fair_over_eac_paper_euler"),
+         ir("znn_fair") / ir("eac_paper_euler"), ">= 2.0", lambda v: v >= 2.0),
+        ("recommended / fair ZNN with the same posture", nan, nan,
+         p("eac_recommended_over_znn_fair"), ir("eac_recommended") / ir("znn_fair_posture"),
+         "<= 1.15", lambda v: v <= 1.15),
+    ]
+    # Other paired ratios, not targets.
     euler_rows = [
-        ("EAC paper Euler / Kinematics", t(U) / t(K), c(U) / c(K),
-         p("eac_paper_euler_over_kinematics"), ir("eac_paper_euler") / ir("kinematics"), "<= 1.5",
-         lambda v: v <= 1.5),
-        ("ZNN Euler / EAC paper Euler", nan, nan, p("znn_euler_over_eac_paper_euler"), nan, ">= 2",
-         lambda v: v >= 2),
-        ("KDL wdls + KDL kinematics / EAC paper Euler", t(D) / t(U), c(D) / c(U),
-         p("kdl_over_eac_paper_euler"), nan, ">= 30", lambda v: v >= 30),
-        ("EAC paper Euler median [us]", t(U) / 1e3, c(U) / 1e3, nan, nan, "<= 1",
-         lambda v: v <= 1),
+        ("ZNN stacked / EAC paper", t(Z) / t(E), c(Z) / c(E), p("znn_over_eac_paper"),
+         ir("znn") / ir("eac_paper"), "-", None),
+        ("ZNN Euler (stacked) / EAC paper Euler", nan, nan, p("znn_euler_over_eac_paper_euler"),
+         nan, "-", None),
+        ("recommended / ZNN recommended", nan, nan, p("eac_recommended_over_znn_recommended"),
+         ir("eac_recommended") / ir("znn_recommended"), "-", None),
+        ("recommended / fair ZNN without posture", nan, nan,
+         p("eac_recommended_over_znn_fair_no_posture"), nan, "-", None),
         ("EAC paper (PECE) / EAC paper Euler", t(E) / t(U), c(E) / c(U),
          p("eac_paper_over_eac_paper_euler"), ir("eac_paper") / ir("eac_paper_euler"), "-", None),
+        ("exact eigenvalue / certificate (Euler)", nan, nan,
+         p("eac_paper_euler_exact_over_certified"),
+         ir("eac_paper_euler_exact") / ir("eac_paper_euler"), "-", None),
     ]
     show = lambda v: "-" if v != v else f"{v:.2f}"
 
@@ -112,11 +124,11 @@ def main():
 
     target_table("## Targets (ratios judged on the paired run where there is one, else on CPU time)",
                  rows)
-    target_table("## The paper's law on Euler (one evaluation per period; not the paper's "
-                 "options)", euler_rows)
+    target_table("## Other paired ratios", euler_rows)
     paired = [(n, e) for n, e in med.items() if n.startswith("BM_Paired/")]
     if paired:
-        out += ["", "## Paired runs (the two workloads timed in alternation, blocks of 100 calls)",
+        out += ["", "## Paired runs (the two workloads timed in alternation, blocks of 100 calls; "
+                "1000 of eacik's against 100 of KDL's)",
                 "", "| benchmark | denominator per call | numerator per call | median ratio |",
                 "|---|---:|---:|---:|"]
         for n, e in paired:

@@ -34,7 +34,8 @@ if [ "${CALLGRIND:-1}" != 0 ] && command -v valgrind > /dev/null; then
   steps=${CALLGRIND_STEPS:-2000}
   printf '{' > "$out/callgrind.json"
   sep=""
-  for mode in kinematics eac_paper eac_paper_euler eac_recommended znn dls; do
+  for mode in kinematics eac_paper eac_paper_euler eac_paper_euler_exact eac_recommended znn \
+    znn_fair znn_fair_posture znn_recommended dls; do
     file="$out/callgrind.$mode.out"
     valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$file" \
       "$build/bench/bench_callgrind" "$mode" "$steps" 2> "$out/callgrind.$mode.log"
