@@ -6,6 +6,8 @@ endfunction()
 
 eacik_add_example(model_info model_info.cpp)
 eacik_add_example(controller_loop controller_loop.cpp)
+# Both hands holding one object: the methods where the hands cannot both be tracked.
+eacik_add_example(held_object held_object.cpp)
 
 # Reproduction of the paper's Sections 4-5 (docs/results.md), on shared code compiled once.
 add_library(eacik_repro STATIC common/reproduction.cpp common/run_json.cpp)

@@ -32,8 +32,10 @@ void expect_no_allocation() {
   const auto& robot = eacik_test::PaperRobot::get();
   eacik::SolverParams task_weighted = eacik::SolverParams::recommended();
   task_weighted.eac.inverse = eacik::ReducedInverse::TaskWeighted;
-  for (eacik::SolverParams p :
-       {eacik::SolverParams::paper(), eacik::SolverParams::recommended(), task_weighted}) {
+  eacik::SolverParams sync_weighted = eacik::SolverParams::recommended();
+  sync_weighted.sync.mode = eacik::SyncMode::Weighted;
+  for (eacik::SolverParams p : {eacik::SolverParams::paper(), eacik::SolverParams::recommended(),
+                                task_weighted, sync_weighted}) {
     p.secondary.limit_avoidance_gain = 0.5;  // exercise every secondary objective too
     S ik(robot.model, robot.topo, p);
     const typename S::JointVector posture = eacik::paper::comfort_posture().cast<Scalar>();

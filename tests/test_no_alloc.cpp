@@ -29,6 +29,12 @@ TEST(NoAlloc, EacIkEuler) {
 TEST(NoAlloc, ZnnFixed) {
   eacik_test::expect_no_allocation<eacik::ZnnIk<3, 8>>();
 }
+TEST(NoAlloc, SyncFixed) {
+  eacik_test::expect_no_allocation<eacik::SyncIk<3, 8>>();
+}
+TEST(NoAlloc, SyncDynamic) {
+  eacik_test::expect_no_allocation<eacik::SyncIk<Eigen::Dynamic, Eigen::Dynamic>>();
+}
 TEST(NoAlloc, EacIkDynamic) {
   eacik_test::expect_no_allocation<eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic>>();
 }

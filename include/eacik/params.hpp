@@ -11,6 +11,7 @@
 #include "eacik/stages/integrator.hpp"
 #include "eacik/stages/law_dls.hpp"
 #include "eacik/stages/law_eac.hpp"
+#include "eacik/stages/law_sync.hpp"
 #include "eacik/stages/law_znn.hpp"
 #include "eacik/stages/limits.hpp"
 #include "eacik/stages/recovery.hpp"
@@ -73,6 +74,7 @@ struct SolverParams {
   EacParams eac;                  ///< the EAC-IK law
   ZnnParams znn;                  ///< the ZNN law
   DlsParams dls;                  ///< the DLS law
+  SyncParams sync;                ///< the synchronization-priority law
   LimitParams limits;             ///< limits and how they act
   RecoveryParams recovery;        ///< the retreat out of limit traps
   IntegrationParams integration;  ///< integrator and sub-steps
@@ -121,6 +123,7 @@ struct SolverParams {
     eac.validate<Scalar>();
     znn.validate<Scalar>();
     dls.validate<Scalar>();
+    sync.validate<Scalar>();
   }
 };
 

@@ -76,10 +76,10 @@ class DualArmSolver {
 };
 
 /// Dual-arm IK on a torso of NB joints (given, not solved) and two arms of NA joints each, with
-/// the law Law (EacLaw, ZnnLaw, DlsLaw or one of the same shape) and the integrator Integration.
-/// One call of step() per control period: it never allocates, never throws and never returns
-/// NaN. NB, NA may be Eigen::Dynamic (any robot, arms may differ); Orientation is RotationVector
-/// or EulerZYX; Scalar is double or float.
+/// the law Law (EacLaw, ZnnLaw, DlsLaw, SyncLaw or one of the same shape) and the integrator
+/// Integration. One call of step() per control period: it never allocates, never throws and never
+/// returns NaN. NB, NA may be Eigen::Dynamic (any robot, arms may differ); Orientation is
+/// RotationVector or EulerZYX; Scalar is double or float.
 template <int NB, int NA, typename Law = EacLaw, typename Orientation = RotationVector,
           typename Scalar = double,
           template <int, typename> class Integration = ConfiguredIntegrator>
@@ -189,6 +189,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   std::array<Vector6, 2> a_;            // a_k = Ykr' - J2k thb'
   TaskState<Scalar> task_;
   ArmInverses<Scalar> inverses_;
+  HandPoses<NA, Scalar> poses_;  // filled for a law that reads them
   LawReport<Scalar> law_report_;
   SaturationReport<Scalar> saturation_report_;
   TorsoVector qb_;
@@ -213,6 +214,9 @@ using ZnnIk = DualArmIk<NB, NA, ZnnLaw, Orientation, Scalar>;
 /// Damped-least-squares baseline.
 template <int NB, int NA, typename Orientation = RotationVector, typename Scalar = double>
 using DlsIk = DualArmIk<NB, NA, DlsLaw, Orientation, Scalar>;
+/// The relative pose of the hands first (stages/law_sync.hpp), strict or weighted.
+template <int NB, int NA, typename Orientation = RotationVector, typename Scalar = double>
+using SyncIk = DualArmIk<NB, NA, SyncLaw, Orientation, Scalar>;
 /// EAC-IK for the paper's robot (nb = 3, na = 8).
 using PaperEacIk = EacIk<3, 8>;
 /// EAC-IK for any robot, sizes at run time.
@@ -223,6 +227,7 @@ enum class Method {
   EacIk,  ///< error-adaptive competition, 3-row reduced system (eq. 24)
   Znn,    ///< zeroing neural network on each hand's error
   Dls,    ///< damped least squares on each hand's error
+  Sync,   ///< the hands' relative pose first, then their absolute poses (SyncParams)
 };
 
 /// A solver of the given method behind the common interface (to switch methods at run time);
@@ -236,6 +241,8 @@ std::unique_ptr<DualArmSolver<NB, NA, Scalar>> make_solver(Method method, const 
       return std::make_unique<ZnnIk<NB, NA, Orientation, Scalar>>(model, topology, params);
     case Method::Dls:
       return std::make_unique<DlsIk<NB, NA, Orientation, Scalar>>(model, topology, params);
+    case Method::Sync:
+      return std::make_unique<SyncIk<NB, NA, Orientation, Scalar>>(model, topology, params);
     case Method::EacIk:
       break;
   }
@@ -258,8 +265,12 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
       for (int k = 0; k < 2; ++k) {
         ik.Jw_[k] = ik.J1_[k] * terms.arm(*free, k).asDiagonal();
         terms.free_jacobian[k] = &ik.Jw_[k];
+        if constexpr (reads_poses<Law>::value) {
+          ik.poses_.free[k] = ik.poses_.geometric[k] * terms.arm(*free, k).asDiagonal();
+        }
       }
     } else {
+      if constexpr (reads_poses<Law>::value) ik.poses_.free = ik.poses_.geometric;
       terms.free_jacobian = terms.jacobian;
     }
     terms.free = free;
@@ -311,7 +322,8 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
   const JointVector vmax = stack(kin_.arm_velocity_limit(0), kin_.arm_velocity_limit(1))
                                .cwiseMin(Scalar(params_.limits.max_joint_speed));
   limits_ = JointLimits<kJoints, Scalar>(lower, upper, vmax);
-  saturation_ = SaturatedSolve<kJoints, Scalar>(vmax, Law::kGroups, na_[0], Law::kTaskRows);
+  saturation_ = SaturatedSolve<kJoints, Scalar>(vmax, Law::kGroups, na_[0], Law::kTaskRows,
+                                                holds_stuck_first<Law>::value);
   std::vector<int> continuous;
   for (int a = 0; a < 2; ++a) {
     for (int i = 0; i < na_[a]; ++i) {
@@ -327,6 +339,8 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
     J_[a] = tip_[a].jacobian;
     J1_[a].setZero(6, na_[a]);
     Jw_[a].setZero(6, na_[a]);
+    poses_.geometric[a].setZero(6, na_[a]);
+    poses_.free[a].setZero(6, na_[a]);
     a_[a].setZero();
   }
   task_.position_weight = Scalar(params_.task.position_weight);
@@ -502,6 +516,16 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::prepare(const Joi
       E[k].template tail<3>().setZero();
       rate_o.setZero();
     }
+    if constexpr (reads_poses<Law>::value) {
+      poses_.position[k] = tip_[k].position;
+      poses_.rotation[k] = tip_[k].rotation;
+      poses_.ref_position[k] = p_ref;
+      poses_.ref_rotation[k] = R_ref;
+      poses_.ref_linear[k] = r.linear_velocity;
+      poses_.ref_angular[k] = r.angular_velocity;
+      poses_.torso_twist[k].noalias() = tip_[k].jacobian.leftCols(nb_) * in.torso_velocity;
+      poses_.geometric[k] = tip_[k].jacobian.rightCols(na_[k]);
+    }
     a_[k].template head<3>() = r.linear_velocity;
     a_[k].template tail<3>() = rate_o;
     a_[k].noalias() -= task_jacobian(k).leftCols(nb_) * in.torso_velocity;
@@ -526,6 +550,7 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(const Joint
   e.terms.free_jacobian = e.terms.jacobian;
   e.terms.motion = &a_;
   e.terms.inverses = &inverses_;
+  e.terms.poses = &poses_;
   e.terms.gain = k;
   e.terms.diagnose = diagnose;
   e.terms.na = na_;

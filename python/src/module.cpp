@@ -182,6 +182,9 @@ struct PyZnnIk : PySolver {
 struct PyDlsIk : PySolver {
   using PySolver::PySolver;
 };
+struct PySyncIk : PySolver {
+  using PySolver::PySolver;
+};
 
 std::unique_ptr<PySolver> make(eacik::Method method, const eacik::Model& model,
                                const eacik::DualArmTopology& topo, const eacik::SolverParams& p,
@@ -194,6 +197,8 @@ std::unique_ptr<PySolver> make(eacik::Method method, const eacik::Model& model,
       return std::make_unique<PyZnnIk>(std::make_unique<eacik::ZnnIk<Dyn, Dyn>>(model, topo, p));
     case eacik::Method::Dls:
       return std::make_unique<PyDlsIk>(std::make_unique<eacik::DlsIk<Dyn, Dyn>>(model, topo, p));
+    case eacik::Method::Sync:
+      return std::make_unique<PySyncIk>(std::make_unique<eacik::SyncIk<Dyn, Dyn>>(model, topo, p));
     case eacik::Method::EacIk:
       break;
   }
@@ -210,8 +215,9 @@ eacik::Method method_from(py::handle m) {
     if (s == "eac" || s == "eacik" || s == "EacIk") return eacik::Method::EacIk;
     if (s == "znn" || s == "Znn") return eacik::Method::Znn;
     if (s == "dls" || s == "Dls") return eacik::Method::Dls;
+    if (s == "sync" || s == "Sync") return eacik::Method::Sync;
     throw py::value_error("method '" + s +
-                          "': expected 'eac', 'znn' or 'dls' (or an eacik.Method)");
+                          "': expected 'eac', 'znn', 'dls' or 'sync' (or an eacik.Method)");
   }
   return m.cast<eacik::Method>();
 }
@@ -296,6 +302,9 @@ void bind_params(py::module_& m) {
   py::enum_<eacik::DampingMode>(m, "DampingMode", "DLS damping (DlsParams.mode).")
       .value("Constant", eacik::DampingMode::Constant)
       .value("Adaptive", eacik::DampingMode::Adaptive);
+  py::enum_<eacik::SyncMode>(m, "SyncMode", "Priority of the relative pose (SyncParams.mode).")
+      .value("Strict", eacik::SyncMode::Strict, "relative task first, the mean in its null space")
+      .value("Weighted", eacik::SyncMode::Weighted, "one solve, the relative task weighted");
 
   const auto repr = [](const char* type, std::vector<const char*> fields) {
     return [type, fields](py::object self) {
@@ -334,7 +343,10 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::EacParams, inverse, "right inverse of N (ReducedInverse)")
       .EACIK_FIELD(eacik::EacParams, singular_threshold, "sigma_0 on sigma_min(N) for damping [-]")
       .EACIK_FIELD(eacik::EacParams, max_damping, "mu_max of the 3x3 solve [-]")
-      .def("__repr__", repr("EacParams", {"inverse", "singular_threshold", "max_damping"}));
+      .EACIK_FIELD(eacik::EacParams, exact_min_eigenvalue,
+                   "report the exact smallest eigenvalue (else certified above the thresholds)")
+      .def("__repr__", repr("EacParams", {"inverse", "singular_threshold", "max_damping",
+                                          "exact_min_eigenvalue"}));
   py::class_<eacik::ZnnParams>(m, "ZnnParams", "The ZNN law (SolverParams.znn).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::ZnnParams, activation, "Phi (Activation)")
@@ -354,6 +366,15 @@ void bind_params(py::module_& m) {
                    "two 6 x na solves instead of the stacked 12 rows")
       .def("__repr__",
            repr("DlsParams", {"mode", "damping", "singular_threshold", "block_diagonal"}));
+  py::class_<eacik::SyncParams>(m, "SyncParams", "The relative-pose-first law (SolverParams.sync).")
+      .def(py::init<>())
+      .EACIK_FIELD(eacik::SyncParams, mode, "strict or weighted priority (SyncMode)")
+      .EACIK_FIELD(eacik::SyncParams, relative_weight, "w of the weighted mode [-]")
+      .EACIK_FIELD(eacik::SyncParams, singular_threshold,
+                   "sigma_0 below which a task direction is damped [-]")
+      .EACIK_FIELD(eacik::SyncParams, max_damping, "mu_max of that damping [-]")
+      .def("__repr__",
+           repr("SyncParams", {"mode", "relative_weight", "singular_threshold", "max_damping"}));
   py::class_<eacik::LimitParams>(m, "LimitParams", "Limits and how they act (SolverParams.limits).")
       .def(py::init<>())
       .EACIK_FIELD(eacik::LimitParams, max_joint_speed,
@@ -432,13 +453,14 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::SolverParams, eac, "EacParams")
       .EACIK_FIELD(eacik::SolverParams, znn, "ZnnParams")
       .EACIK_FIELD(eacik::SolverParams, dls, "DlsParams")
+      .EACIK_FIELD(eacik::SolverParams, sync, "SyncParams")
       .EACIK_FIELD(eacik::SolverParams, limits, "LimitParams")
       .EACIK_FIELD(eacik::SolverParams, recovery, "RecoveryParams")
       .EACIK_FIELD(eacik::SolverParams, integration, "IntegrationParams")
       .EACIK_FIELD(eacik::SolverParams, shaper, "ShaperParams")
-      .def("__repr__",
-           repr("SolverParams", {"dt", "degraded_error", "input_limit", "task", "secondary", "eac",
-                                 "znn", "dls", "limits", "recovery", "integration", "shaper"}));
+      .def("__repr__", repr("SolverParams",
+                            {"dt", "degraded_error", "input_limit", "task", "secondary", "eac",
+                             "znn", "dls", "sync", "limits", "recovery", "integration", "shaper"}));
 #undef EACIK_FIELD
 }
 
@@ -1242,7 +1264,8 @@ void bind_solvers(py::module_& m) {
   py::enum_<eacik::Method>(m, "Method", "The methods make_solver() builds.")
       .value("EacIk", eacik::Method::EacIk, "error-adaptive competition, 3-row reduced system")
       .value("Znn", eacik::Method::Znn, "zeroing neural network on each hand's error")
-      .value("Dls", eacik::Method::Dls, "damped least squares on each hand's error");
+      .value("Dls", eacik::Method::Dls, "damped least squares on each hand's error")
+      .value("Sync", eacik::Method::Sync, "the hands' relative pose first (SyncParams)");
   py::enum_<Orientation>(m, "Orientation", "Rotation-error convention of EacIk.")
       .value("RotationVector", Orientation::RotationVector, "e_o = log(R_ref R^T)")
       .value("EulerZYX", Orientation::EulerZYX, "e_o = wrap(rpy_ref - rpy)");
@@ -1326,7 +1349,7 @@ void bind_solvers(py::module_& m) {
           "nb", [](PySolver& ps) { return ps.solver().kinematics().nb(); }, "torso joints")
       .def_property_readonly(
           "method", [](PySolver& ps) { return std::string(ps.solver().method()); },
-          "'eac', 'znn' or 'dls'")
+          "'eac', 'znn', 'dls' or 'sync'")
       .def_property_readonly(
           "joint_names",
           [](PySolver& ps) {
@@ -1363,6 +1386,16 @@ void bind_solvers(py::module_& m) {
                        const eacik::SolverParams* p) {
              return std::unique_ptr<PyDlsIk>(static_cast<PyDlsIk*>(
                  make(eacik::Method::Dls, md, t, p ? *p : eacik::SolverParams{},
+                      Orientation::RotationVector)
+                     .release()));
+           }),
+           "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
+  py::class_<PySyncIk, PySolver>(m, "SyncIk",
+                                 "The hands' relative pose first (SyncParams), sizes at run time.")
+      .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
+                       const eacik::SolverParams* p) {
+             return std::unique_ptr<PySyncIk>(static_cast<PySyncIk*>(
+                 make(eacik::Method::Sync, md, t, p ? *p : eacik::SolverParams{},
                       Orientation::RotationVector)
                      .release()));
            }),

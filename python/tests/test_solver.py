@@ -373,13 +373,38 @@ def test_solver_interface(model, topo):
         s = eacik.make_solver(name, model, topo)
         assert type(s) is cls and isinstance(s, eacik.Solver) and s.method == name
     assert type(eacik.make_solver(eacik.Method.Dls, model, topo)) is eacik.DlsIk
-    with pytest.raises(ValueError, match="expected 'eac', 'znn' or 'dls'"):
+    sync = eacik.make_solver("sync", model, topo)
+    assert type(sync) is eacik.SyncIk and sync.method == "sync"
+    assert type(eacik.make_solver(eacik.Method.Sync, model, topo)) is eacik.SyncIk
+    with pytest.raises(ValueError, match="expected 'eac', 'znn', 'dls' or 'sync'"):
         eacik.make_solver("nope", model, topo)
     ik = eacik.EacIk(model, topo, orientation=eacik.Orientation.EulerZYX)
     assert ik.method == "eac" and ik.num_joints == 16 and ik.nb == 3
     assert len(ik.joint_names) == 16 and len(ik.torso_names) == 3
     assert np.all(ik.lower_limit < ik.upper_limit) and np.all(ik.speed_limit > 0)
     assert ik.kinematics.na(0) == 8
+
+
+def test_sync_params_and_step(model, topo):
+    p = eacik.SolverParams()
+    assert p.sync.mode == eacik.SyncMode.Strict and p.sync.relative_weight == 10.0
+    p.sync.mode = eacik.SyncMode.Weighted
+    p.sync.relative_weight = 3.0
+    ik = eacik.SyncIk(model, topo, p)
+    assert ik.params.sync.mode == eacik.SyncMode.Weighted and ik.params.sync.relative_weight == 3.0
+    bad = eacik.SolverParams()
+    bad.sync.relative_weight = -1.0
+    with pytest.raises(eacik.ParameterError, match="sync.relative_weight"):
+        eacik.SyncIk(model, topo, bad)
+    # At rest on its own poses, the priority holds them.
+    q = eacik.paper.comfort_posture()
+    ik.set_posture(q)
+    ik.reset(q[:8], q[8:])
+    left, right = ik.kinematics.forward(np.zeros(3), q[:8], q[8:])
+    out = ik.step(np.zeros(3), np.zeros(3), (left.position, left.rotation),
+                  (right.position, right.rotation))
+    assert out.status == eacik.StepStatus.Ok
+    assert np.max(np.abs(out.ik_position - q)) < 1e-9
 
 
 def test_static_solve(model, topo):

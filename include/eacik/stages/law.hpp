@@ -6,11 +6,45 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <type_traits>
 
 #include "eacik/stages/secondary.hpp"
 #include "eacik/stages/task.hpp"
 
 namespace eacik {
+
+/// Both hands' poses, their references and their geometric arm Jacobians at one evaluation, for
+/// a law that reads them (one with `static constexpr bool kPoses = true`). Base frame.
+template <int NA, typename Scalar>
+struct HandPoses {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+  using ArmJacobian = Eigen::Matrix<Scalar, 6, NA>;
+  std::array<Vector3, 2> position;       ///< tool positions [m]
+  std::array<Matrix3, 2> rotation;       ///< tool rotations
+  std::array<Vector3, 2> ref_position;   ///< references at this time [m]
+  std::array<Matrix3, 2> ref_rotation;   ///< references at this time
+  std::array<Vector3, 2> ref_linear;     ///< reference linear velocities [m/s]
+  std::array<Vector3, 2> ref_angular;    ///< reference angular velocities [rad/s]
+  std::array<Vector6, 2> torso_twist;    ///< tool twists from the torso's rate ([m/s], [rad/s])
+  std::array<ArmJacobian, 2> geometric;  ///< arm columns of the geometric Jacobians
+  std::array<ArmJacobian, 2> free;       ///< the same with held joints' columns zeroed
+};
+
+/// Whether law L reads HandPoses (L::kPoses).
+template <typename L, typename = void>
+struct reads_poses : std::false_type {};
+template <typename L>
+struct reads_poses<L, std::void_t<decltype(L::kPoses)>> : std::bool_constant<L::kPoses> {};
+
+/// Whether the limit-aware solve holds a joint outside its box at every task scale first, for law
+/// L (L::kHoldStuckFirst; SaturatedSolve).
+template <typename L, typename = void>
+struct holds_stuck_first : std::false_type {};
+template <typename L>
+struct holds_stuck_first<L, std::void_t<decltype(L::kHoldStuckFirst)>>
+    : std::bool_constant<L::kHoldStuckFirst> {};
 
 /// The terms of one evaluation, for arms of NA joints each (Dynamic allowed).
 template <int NA, typename Scalar>
@@ -28,6 +62,7 @@ struct LawTerms {
   std::array<const ArmJacobian*, 2> free_jacobian{{nullptr, nullptr}};
   const std::array<Vector6, 2>* motion = nullptr;  ///< a_k = Ykr' - J2k thb' ([m/s], [rad/s])
   const ArmInverses<Scalar>* inverses = nullptr;   ///< (Jw Jw^T + l^2 I)^-1, if the law asked
+  const HandPoses<NA, Scalar>* poses = nullptr;    ///< poses, if the law reads them (kPoses)
   const JointVector* free = nullptr;  ///< 1 for joints in the solve, 0 held; null: all in it
   Scalar gain = 0;                    ///< k of the step [1/s]
   bool diagnose = false;              ///< exact smallest eigenvalue wanted

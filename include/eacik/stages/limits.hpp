@@ -177,8 +177,10 @@ class SaturatedSolve {
   /// Joints of speed limits vmax in `groups` groups: group 0 is [0, split), group 1 [split, n)
   /// (groups = 2); `rows` is the task rows of one group (fewer free joints than that: the task
   /// cannot be reached).
-  SaturatedSolve(const JointVector& vmax, int groups, int split, int rows)
-      : groups_(groups), rows_(rows), speed_(vmax) {
+  /// With `stuck_first`, a joint outside its box at every task scale is held before the joint
+  /// that sets the scale (below).
+  SaturatedSolve(const JointVector& vmax, int groups, int split, int rows, bool stuck_first = false)
+      : groups_(groups), rows_(rows), stuck_first_(stuck_first), speed_(vmax) {
     const int n = int(vmax.size());
     begin_ = {0, groups == 2 ? split : n};
     end_ = {groups == 2 ? split : n, n};
@@ -223,6 +225,14 @@ class SaturatedSolve {
         Scalar s_max = std::numeric_limits<Scalar>::infinity();
         Scalar s_min = -std::numeric_limits<Scalar>::infinity();
         int critical = -1;
+        // With stuck_first_, a joint outside its box at every scale in [0, 1] (its excess comes
+        // from the part of the rate that does not scale, such as the secondary input) is held
+        // first, the one furthest out: the smallest upper scale may belong to a joint inside its
+        // box, and holding that one at a bound moves it for nothing. The relative-first law asks
+        // for it (its first solve at rest held five joints of a 6- and a 7-joint arm otherwise);
+        // the other laws keep the reference algorithm's choice.
+        int stuck = -1;
+        Scalar stuck_excess = 0;
         for (int i = begin_[g]; i < end_[g]; ++i) {
           if (free_[i] == Scalar(0)) continue;
           const Scalar a = task_[i], b = rate[i] - scale[g] * a;
@@ -243,10 +253,18 @@ class SaturatedSolve {
             critical = i;
           }
           s_min = std::max(s_min, low);
+          if (high < Scalar(0) || low > Scalar(1)) {
+            const Scalar excess = std::max(rate[i] - hi[i], lo[i] - rate[i]);
+            if (excess > stuck_excess) {
+              stuck_excess = excess;
+              stuck = i;
+            }
+          }
         }
         const Scalar fit = (s_min > s_max || !(s_max >= Scalar(0)) || s_min > Scalar(1))
                                ? Scalar(0)
                                : std::min(s_max, Scalar(1));
+        if (stuck_first_ && stuck >= 0) critical = stuck;
         // The bound the critical joint crosses (or the nearer one, when neither is crossed at
         // this scale): where it is held, and what sets the scale.
         const bool up =
@@ -320,6 +338,7 @@ class SaturatedSolve {
   }
 
   int groups_ = 1, rows_ = 3;
+  bool stuck_first_ = false;
   std::array<int, 2> begin_{{0, 0}}, end_{{0, 0}};
   JointVector free_, fixed_, best_free_, best_fixed_, task_, speed_;
 };

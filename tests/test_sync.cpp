@@ -1,0 +1,223 @@
+// The synchronization-priority law (stages/law_sync.hpp) on generated robots: where both hands
+// can be tracked it is ZNN; where they cannot (a held object carried out of reach, sideways into
+// the joint limits, shaken faster than the joints can follow, or against a torso motion), the
+// strict priority keeps the held object within 1 mm and 10 mrad wherever ZNN lets it strain more
+// than 1 cm when shaken or against the torso (out of reach and into the limits: counted).
+#include <gtest/gtest.h>
+
+#include "../examples/common/held_object.hpp"
+#include "episodes.hpp"
+
+namespace {
+
+using eacik_test::GeneratedRobot;
+using eacik_test::StartPose;
+using Sync = eacik::SyncIk<Eigen::Dynamic, Eigen::Dynamic>;
+using Znn = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>;
+
+// The carrying configuration: recommended, without the retreat out of limit traps (it moves the
+// joints without regard to the relative pose; docs/solver.md).
+eacik::SolverParams sync_params() {
+  eacik::SolverParams p;
+  p.recovery.enabled = false;
+  return p;
+}
+
+/// A held-object case on a generated robot.
+struct HeldCase {
+  std::string name;
+  StartPose start;
+  held::Grasp grasp;
+  std::function<void(double, held::Motion&)> schedule;
+  std::vector<held::Phase> phases;
+  double duration = 0;
+};
+
+constexpr const char* kCaseNames[] = {"out_of_reach", "sideways", "shaken", "torso"};
+
+// Case v (0-3) of robot r: the object's frame at the hands' midpoint with the left hand's
+// orientation; 0.2 s held, the excursion, then 1.5 s at rest at the start.
+HeldCase make_case(const GeneratedRobot& r, std::uint64_t seed, int v) {
+  eacik_test::SeededRandom rng(seed * 0x9E3779B97F4A7C15ULL + std::uint64_t(v));
+  HeldCase c;
+  c.name = kCaseNames[v];
+  c.start = eacik_test::sample_start(r, rng);
+  const auto& P = c.start.poses;
+  const Eigen::Vector3d o = 0.5 * (P[0].position + P[1].position);
+  const Eigen::Matrix3d R0 = P[0].rotation;
+  for (int k = 0; k < 2; ++k) {
+    c.grasp.position[k] = R0.transpose() * (P[k].position - o);
+    c.grasp.rotation[k] = R0.transpose() * P[k].rotation;
+  }
+  const Eigen::VectorXd qb = c.start.qb;
+  const Eigen::Vector3d s0 = r.shoulder(0, qb), s1 = r.shoulder(1, qb);
+  const double reach = std::max(r.spec.arms[0].reach, r.spec.arms[1].reach);
+  const double t0 = 0.2;
+  double t_end = t0 + 3.0;
+  Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+  double distance = 0;
+  Eigen::VectorXd qb_away = qb;
+  switch (v) {
+    case 0:  // the object a full reach further from the shoulders
+      dir = (o - 0.5 * (s0 + s1)).normalized();
+      distance = reach;
+      break;
+    case 1:  // sideways toward the left shoulder by 0.8 x reach: the right arm into its limits
+      dir = (s0 - s1).normalized();
+      distance = 0.8 * reach;
+      break;
+    case 2:  // shaken: 0.12 m at 2 Hz, (1 - cos) so it starts at rest; peak speed 0.75 m/s
+      dir = Eigen::Vector3d::UnitZ();
+      t_end = t0 + 2.0;
+      break;
+    case 3: {  // the torso to where its speed takes it in 1.2 s, the object still
+      for (int i = 0; i < r.kin.nb(); ++i) {
+        const double step = 0.9 * r.kin.torso_velocity_limit()[i] * 1.2 / 1.875;
+        qb_away[i] = std::clamp(qb[i] + (rng.chance(0.5) ? step : -step), r.kin.torso_lower()[i],
+                                r.kin.torso_upper()[i]);
+      }
+      t_end = t0 + 3.0;
+      break;
+    }
+  }
+  c.schedule = [=](double t, held::Motion& m) {
+    m.position = o;
+    m.rotation = R0;
+    m.linear_velocity.setZero();
+    m.angular_velocity.setZero();
+    m.torso_position = qb;
+    m.torso_velocity = Eigen::VectorXd::Zero(qb.size());
+    double s = 0, ds = 0;
+    if (v == 2) {
+      if (t >= t0 && t < t_end) {
+        const double w = 2 * M_PI * 2.0, a = 0.12;
+        s = 0.5 * a * (1 - std::cos(w * (t - t0)));
+        ds = 0.5 * a * w * std::sin(w * (t - t0));
+      }
+      m.position += s * dir;
+      m.linear_velocity = ds * dir;
+      return;
+    }
+    held::excursion(t, t0, 1.2, t_end, s, ds);
+    if (v == 3) {
+      m.torso_position = qb + s * (qb_away - qb);
+      m.torso_velocity = ds * (qb_away - qb);
+      return;
+    }
+    m.position += s * distance * dir;
+    m.linear_velocity = ds * distance * dir;
+  };
+  c.phases = {{"held", 0, t0}, {"away", t0, t_end}, {"rest", t_end, t_end + 1.5}};
+  c.duration = t_end + 1.5;
+  return c;
+}
+
+template <typename Solver>
+held::RunFigures run_case(const GeneratedRobot& r, const HeldCase& c,
+                          const eacik::SolverParams& p) {
+  Solver ik(r.model, r.topo, p);
+  ik.reset(c.start.q[0], c.start.q[1]);
+  return held::run(ik, c.grasp, c.schedule, c.phases, c.duration, true);
+}
+
+// Where the references can be tracked, the strict priority tracks as ZNN does: the relative and
+// the mean task together are the two hands' tasks (the relative one as the hands' true relative
+// pose, so the rates agree with ZNN's to first order in the errors, not to rounding).
+TEST(SyncLaw, IsZnnWhereBothHandsCanBeTracked) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const GeneratedRobot r(eacik_test::random_robot_spec(seed));
+    HeldCase c = make_case(r, seed, 2);
+    // A slow, small motion: 1.2 cm at 0.5 Hz.
+    const auto shake = c.schedule;
+    held::Motion rest;
+    shake(0, rest);
+    c.schedule = [shake, o = rest.position](double t, held::Motion& m) {
+      shake(0.25 * t, m);
+      m.position = o + 0.1 * (m.position - o);
+      m.linear_velocity *= 0.025;
+    };
+    const auto sync = run_case<Sync>(r, c, sync_params());
+    const auto znn = run_case<Znn>(r, c, eacik::SolverParams{});
+    ASSERT_TRUE(sync.finite && znn.finite);
+    for (std::size_t i = 0; i < sync.phases.size(); ++i) {
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_NEAR(sync.phases[i].position_max[k], znn.phases[i].position_max[k], 1e-6)
+            << "seed " << seed << " phase " << sync.phases[i].name;
+      }
+    }
+  }
+}
+
+struct PriorityCount {
+  long episodes = 0;   // episodes run
+  long worse = 0;      // episodes where the strict priority's largest strain exceeds ZNN's and 1 mm
+  long periods = 0;    // periods where ZNN's strain exceeds 1 cm
+  long violated = 0;   // of those, periods where the strict priority's exceeds 1 mm or 10 mrad
+  double worst_p = 0;  // the strict priority's largest strain over those periods [m]
+  double worst_a = 0;  // [rad]
+  std::string first;   // the first violation
+};
+
+// The priority over random robots and the four cases: within 1 mm and 10 mrad wherever ZNN's strain
+// exceeds 1 cm, where that holds (below); limits and finiteness throughout.
+TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
+  const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
+  std::array<PriorityCount, 4> count;
+  long total = 0;
+  for (long i = 0; i < seeds.count; ++i) {
+    const std::uint64_t seed = seeds.first + std::uint64_t(i);
+    const GeneratedRobot r(eacik_test::random_robot_spec(seed));
+    for (int v = 0; v < 4; ++v) {
+      if (v == 3 && r.kin.nb() == 0) continue;
+      const HeldCase c = make_case(r, seed, v);
+      const auto sync = run_case<Sync>(r, c, sync_params());
+      const auto znn = run_case<Znn>(r, c, eacik::SolverParams{});
+      ASSERT_TRUE(sync.finite) << "seed " << seed << " " << c.name;
+      EXPECT_LE(sync.max_violation, 0.0) << "seed " << seed << " " << c.name;
+      EXPECT_LE(sync.max_speed_ratio, 1 + 1e-8) << "seed " << seed << " " << c.name;
+      ++total;
+      PriorityCount& n = count[v];
+      ++n.episodes;
+      double sync_worst = 0, znn_worst = 0;
+      for (const auto& e : sync.series) sync_worst = std::max(sync_worst, e[0]);
+      for (const auto& e : znn.series) znn_worst = std::max(znn_worst, e[0]);
+      n.worse += sync_worst > std::max(znn_worst, 1e-3);
+      for (std::size_t t = 0; t < sync.series.size() && t < znn.series.size(); ++t) {
+        if (!(znn.series[t][0] > 1e-2)) continue;
+        ++n.periods;
+        n.worst_p = std::max(n.worst_p, sync.series[t][0]);
+        n.worst_a = std::max(n.worst_a, sync.series[t][1]);
+        if (sync.series[t][0] > 1e-3 || sync.series[t][1] > 1e-2) {
+          if (std::getenv("SYNC_TRACE")) {
+            std::cout << "seed " << seed << " " << c.name << " t " << t * 1e-3 << " "
+                      << sync.series[t][0] << " " << sync.series[t][1] << "\n";
+          }
+          if (n.violated++ == 0) {
+            n.first = "seed " + std::to_string(seed) + " at t = " + std::to_string(t * 1e-3) +
+                      " s: " + std::to_string(sync.series[t][0]) + " m, " +
+                      std::to_string(sync.series[t][1]) + " rad\n" + eacik_test::describe(r.spec);
+          }
+        }
+      }
+    }
+  }
+  for (int v = 0; v < 4; ++v) {
+    const PriorityCount& n = count[v];
+    std::cout << "[ priority ] " << kCaseNames[v] << " | episodes " << n.episodes
+              << " | periods with ZNN strain > 1 cm " << n.periods
+              << " | strict over 1 mm / 10 mrad " << n.violated << " | worst " << n.worst_p
+              << " m / " << n.worst_a << " rad | episodes strained more than ZNN " << n.worse
+              << "\n";
+    // Shaken and against the torso: within 1 mm and 10 mrad wherever ZNN exceeds 1 cm, and never
+    // a larger strain than ZNN's (beyond 1 mm). Carried out of reach or sideways into the limits,
+    // some robots (a 6-joint arm with a narrow joint, slow shoulders) lose the relative pose too:
+    // docs/results.md counts them; not asserted.
+    if (v == 2 || v == 3) {
+      EXPECT_EQ(n.violated, 0) << kCaseNames[v] << ": " << n.first;
+      EXPECT_EQ(n.worse, 0) << kCaseNames[v];
+    }
+  }
+  EXPECT_GT(total, 0);
+}
+
+}  // namespace
