@@ -270,7 +270,6 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
         }
       }
     } else {
-      if constexpr (reads_poses<Law>::value) ik.poses_.free = ik.poses_.geometric;
       terms.free_jacobian = terms.jacobian;
     }
     terms.free = free;

@@ -29,7 +29,8 @@ struct HandPoses {
   std::array<Vector3, 2> ref_angular;    ///< reference angular velocities [rad/s]
   std::array<Vector6, 2> torso_twist;    ///< tool twists from the torso's rate ([m/s], [rad/s])
   std::array<ArmJacobian, 2> geometric;  ///< arm columns of the geometric Jacobians
-  std::array<ArmJacobian, 2> free;       ///< the same with held joints' columns zeroed
+  /// The same with held joints' columns zeroed (set only while joints are held: LawTerms::free)
+  std::array<ArmJacobian, 2> free;
 };
 
 /// Whether law L reads HandPoses (L::kPoses).

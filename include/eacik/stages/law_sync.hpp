@@ -121,10 +121,11 @@ struct SyncLaw {
           (t2.template head<3>() - t1.template head<3>()) + c.cross(Vector3(t1.template tail<3>()));
       relative.template tail<3>() -= t2.template tail<3>() - t1.template tail<3>();
       relative = w.cwiseProduct(relative);
-      relative_rows(t, h.geometric, c, w, Jf_);
-      relative_rows(t, h.free, c, w, Jr_);
+      // The free columns (every column when no joint is held); what u does, with every column.
+      relative_rows(t, t.free ? h.free : h.geometric, c, w, Jr_);
+      if (t.free) relative_rows(t, h.geometric, c, w, Jf_);
       Vector6 rel_done;
-      rel_done.noalias() = Jf_ * u;
+      rel_done.noalias() = (t.free ? Jf_ : Jr_) * u;
       // The mean task, as each hand's ZNN row: [J11, J12] thd / 2 = (r_1 + r_2) / 2.
       const auto& a = *t.motion;
       const Vector6 r1 = a[0] + t.gain * s.e1, r2 = a[1] + t.gain * s.e2;
@@ -159,8 +160,8 @@ struct SyncLaw {
       Scalar mu_m = 0, eig_m = 0;
       damped_inverse(A, Gm_, mu_m, eig_m);
       // What thd1 already does to the mean task (every column), and the rest of the mean task.
-      mean_done_ = w.cwiseProduct(mean_motion(t, rate));
-      rate.noalias() += Jn_.transpose() * (Gm_ * (mean_rate_ - mean_done_));
+      const Vector6 mean_done = w.cwiseProduct(mean_motion(t, rate));
+      rate.noalias() += Jn_.transpose() * (Gm_ * (mean_rate_ - mean_done));
       r.min_eigenvalue = eig_r;
       r.damping = std::max(mu_r, mu_m);
       // The relative task's damping says rank loss; the mean's is expected once limits hold
@@ -262,11 +263,12 @@ struct SyncLaw {
     }
 
     SyncParams p_;
-    // Relative (free columns, all columns), mean, and mean in the relative's null space.
+    // Relative (free columns; all columns, filled only while joints are held), mean, and mean in
+    // the relative's null space.
     TaskMatrix Jr_, Jf_, Jm_, Jn_;
     Eigen::Matrix<Scalar, 12, Terms::kJoints> Q_;  // the weighted mode's stacked rows
     Matrix6 Gr_ = Matrix6::Identity(), Gm_ = Matrix6::Identity();
-    Vector6 mean_rate_ = Vector6::Zero(), mean_done_ = Vector6::Zero();
+    Vector6 mean_rate_ = Vector6::Zero();
     Vector12 q_rate_ = Vector12::Zero();
     Eigen::SelfAdjointEigenSolver<Matrix6> es6_;
     Eigen::SelfAdjointEigenSolver<Matrix12> es12_;
