@@ -9,7 +9,7 @@ target_link_libraries(eacik_bench_common PUBLIC eacik_instances PRIVATE eacik_wa
 target_compile_definitions(eacik_bench_common PUBLIC EACIK_MODEL_DIR="${EACIK_MODEL_DIR}")
 
 add_executable(eacik_bench bench_kinematics.cpp bench_solvers.cpp bench_solve_only.cpp
-                           bench_scaling.cpp bench_throughput.cpp)
+                           bench_scaling.cpp bench_throughput.cpp bench_upper_body.cpp)
 target_link_libraries(eacik_bench PRIVATE eacik_bench_common eacik_warnings benchmark::benchmark_main)
 
 # Fixed-size scaling: bench_scaling_fixed.cpp compiled once per solver and arm length. na = 8 links

@@ -8,6 +8,8 @@ eacik_add_example(model_info model_info.cpp)
 eacik_add_example(controller_loop controller_loop.cpp)
 # Both hands holding one object: the methods where the hands cannot both be tracked.
 eacik_add_example(held_object held_object.cpp)
+# Targets only a torso motion makes reachable: the torso given against the torso in the solve.
+eacik_add_example(torso_lean torso_lean.cpp)
 
 # Reproduction of the paper's Sections 4-5 (docs/results.md), on shared code compiled once.
 add_library(eacik_repro STATIC common/reproduction.cpp common/run_json.cpp)

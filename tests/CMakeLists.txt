@@ -45,6 +45,7 @@ eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_pipeline SOURCES test_pipeline.cpp)
 eacik_add_test(test_sync SOURCES test_sync.cpp LIBS eacik_test_robots)
+eacik_add_test(test_upper_body SOURCES test_upper_body.cpp LIBS eacik_test_robots)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 # The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
 # instantiated here (in files of their own, which compile in parallel).
@@ -92,13 +93,18 @@ if(TARGET paper_simulation)
   add_test(NAME repro_square_transport
            COMMAND square_transport --duration 2 --repeats 1 --out ${repro_dir}/square_transport)
   add_test(NAME repro_held_object COMMAND held_object --out ${repro_dir}/held_object)
-  foreach(p paper_simulation noise_sweep gamma_sweep circle_tracking square_transport held_object)
+  add_test(NAME repro_torso_lean COMMAND torso_lean --out ${repro_dir}/torso_lean)
+  foreach(p paper_simulation noise_sweep gamma_sweep circle_tracking square_transport held_object
+          torso_lean)
     set_tests_properties(repro_${p} PROPERTIES TIMEOUT 300 FIXTURES_SETUP repro_${p})
   endforeach()
   set(held_table "case,method,phase,strain_p_max,strain_p_mean,strain_a_max,strain_a_mean")
   string(APPEND held_table ",command_strain_p_max,command_strain_a_max,left_p_max,left_p_mean")
   string(APPEND held_table ",right_p_max,right_p_mean,left_a_max,right_a_max,limited,degraded")
   string(APPEND held_table ",recover_s,finite,max_violation,max_speed_ratio")
+  set(lean_table "method,phase,left_p,right_p,left_a,right_a,max_p,recover_s,limited,degraded")
+  string(APPEND lean_table ",final_status,finite,max_violation,max_speed_ratio,torso_0,torso_1")
+  string(APPEND lean_table ",torso_2")
   # The bound: after 2 s of Section 4 at SNR 55 dB the recommended EAC-IK sits near 3e-4 m at
   # theta_c (40 s: 3.1e-4); the injected noise alone is ~1e-3 m per channel and eac_paper's floor
   # is ~2e-3 m, so 1e-3 m fails if the feedforward or the timing convention breaks.
@@ -110,7 +116,8 @@ if(TARGET paper_simulation)
       "gamma_sweep.csv|gamma,method,e1p,e1a,e2p,e2a,eps3|15||||gamma_sweep"
       "circle_tracking/table2.csv|${repro_table}|4||||circle_tracking"
       "square_transport/table.csv|${repro_drift}|4||||square_transport"
-      "held_object/table.csv|${held_table}|90||||held_object")
+      "held_object/table.csv|${held_table}|90||||held_object"
+      "torso_lean/table.csv|${lean_table}|15||||torso_lean")
   set(i 0)
   foreach(check IN LISTS repro_checks)
     string(REPLACE "|" ";" c "${check}")

@@ -1,6 +1,6 @@
 # Checks a CSV written by the reproduction programs (examples/): the header is exactly HEADER, at
 # least MIN_ROWS data rows, every field finite (numbers, or names in the text columns method,
-# case and phase), and optionally
+# case, phase and final_status), and optionally
 # that column COLUMN of the row whose first field is ROW is below BOUND.
 # Usage: cmake -DCSV=file -DHEADER="a,b,c" [-DMIN_ROWS=n] [-DROW=name -DCOLUMN=col -DBOUND=x]
 #        -P check_csv.cmake
@@ -38,7 +38,8 @@ foreach(line IN LISTS data)
     math(EXPR j "${i} - 1")
     list(GET fields ${j} v)
     list(GET names ${j} col)
-    if(col STREQUAL "method" OR col STREQUAL "case" OR col STREQUAL "phase")
+    if(col STREQUAL "method" OR col STREQUAL "case" OR col STREQUAL "phase" OR
+       col STREQUAL "final_status")
       if(NOT v MATCHES "^[a-z_]+$")
         message(FATAL_ERROR "${CSV}: bad method name '${v}'")
       endif()

@@ -2,6 +2,7 @@
 // call from the program and the static eacik library is counted (count_new.cpp), and where the
 // build leaves assertions on (the sanitizer build), Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is
 // armed during the loop as well.
+#include "eacik/upper_body.hpp"
 #include "no_alloc_check.hpp"
 
 // The solver code runs from the linked instances: the count must see allocations made there, or
@@ -40,4 +41,52 @@ TEST(NoAlloc, EacIkDynamic) {
 }
 TEST(NoAlloc, DlsDynamic) {
   eacik_test::expect_no_allocation<eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>>();
+}
+
+// The torso in the solve (precompiled, run-time sizes): every method, along the Section 4 path
+// with the hands pulled 0.5 m out of reach for a fifth of the run (the limit-aware solve and the
+// sub-steps at work), and one rejected input.
+TEST(NoAlloc, UpperBodyDynamic) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  const eacik::DynamicEacIk given(robot.model, robot.topo);
+  Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
+  const auto res =
+      given.solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0)),
+                         eacik::paper::to_pose_reference(eacik::paper::section4(1, 0)), q1, q2);
+  ASSERT_TRUE(res.converged) << res.message;
+  Eigen::VectorXd q0(19);
+  q0 << qb, q1, q2;
+  std::vector<eacik::PoseReference<double>> refs(2 * eacik_test::kNoAllocSteps);
+  for (int i = 0; i < eacik_test::kNoAllocSteps; ++i) {
+    const bool away = i > eacik_test::kNoAllocSteps / 2 && i < 7 * eacik_test::kNoAllocSteps / 10;
+    for (int k = 0; k < 2; ++k) {
+      refs[2 * i + k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, i * 1e-3));
+      if (away) refs[2 * i + k].position.x() += 0.5;
+    }
+  }
+  for (eacik::Method m : {eacik::Method::EacIk, eacik::Method::Znn, eacik::Method::Dls}) {
+    eacik::SolverParams p;
+    p.secondary.limit_avoidance_gain = 0.5;  // every secondary objective
+    eacik::DynamicUpperBodyIk ik(robot.model, robot.topo, m, p);
+    ik.reset(q0);
+    auto in = ik.make_input();
+    auto out = ik.make_output();
+    in.secondary = Eigen::VectorXd::Constant(19, 0.01);
+    in.use_secondary = true;
+    const long before = eacik_test::g_allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int i = 0; i < eacik_test::kNoAllocSteps; ++i) {
+      in.reference[0] = refs[2 * i];
+      in.reference[1] = refs[2 * i + 1];
+      if (i == 100) in.reference[0].position.x() = std::numeric_limits<double>::quiet_NaN();
+      ik.step(in, out);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(eacik_test::g_allocations.load() - before, 0)
+        << "heap allocations in " << eacik_test::kNoAllocSteps << " steps, method " << int(m);
+    EXPECT_TRUE(out.command_position.allFinite());
+  }
 }

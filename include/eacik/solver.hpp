@@ -19,6 +19,7 @@
 #include "eacik/orientation.hpp"
 #include "eacik/params.hpp"
 #include "eacik/shaper.hpp"
+#include "eacik/stages/command.hpp"
 #include "eacik/static_solve.hpp"
 #include "eacik/types.hpp"
 
@@ -623,33 +624,8 @@ template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
 void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::shape(Output& out,
                                                                      StepFlags& flags) {
-  // The shaper (eq. 36) follows the IK's theta, moving linearly over the period; commands obey
-  // the limits too: the shaper's zero can overshoot, and inside a period its speed can pass
-  // theta_c' at the period's end.
-  const Scalar dt = Scalar(params_.dt);
-  out.ik_velocity = (theta_ - theta_start_) / dt;
-  for (int i = 0; i < n_; ++i) {
-    const Scalar sent = theta_start_[i] + dev_c_[i];  // the command of the last period
-    Scalar dev = dev_c_[i], vdev = theta_dot_c_[i] - out.ik_velocity[i];
-    shaper_.advance_deviation(dev, vdev);
-    Scalar position = theta_[i] + dev, velocity = out.ik_velocity[i] + vdev;
-    const bool clamped = limits_.clamp_command(i, sent, dt, position, velocity, flags);
-    dev_c_[i] = clamped ? position - theta_[i] : dev;
-    theta_dot_c_[i] = velocity;
-    out.command_position[i] = position;
-  }
-  if (!detail::all_finite(out.command_position) || !detail::all_finite(theta_dot_c_) ||
-      !detail::all_finite(theta_)) {
-    // Cannot happen with finite inputs; kept so that no NaN ever leaves the solver.
-    if (!detail::all_finite(theta_)) theta_ = theta_start_;
-    if (!detail::all_finite(dev_c_)) dev_c_.setZero();
-    theta_dot_c_.setZero();
-    out.ik_velocity.setZero();
-    out.command_position = theta_ + dev_c_;
-    flags.numerical_failure = true;
-  }
-  out.ik_position = theta_;
-  out.command_velocity = theta_dot_c_;
+  shape_commands(shaper_, limits_, Scalar(params_.dt), theta_start_, theta_, dev_c_, theta_dot_c_,
+                 out, flags);
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -693,20 +669,18 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const I
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
 Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(Diagnostics& d) {
-  const Scalar dt = Scalar(params_.dt);
   d.flags.retreating = true;
   d.substeps = 1;
-  // The last configuration that tracked, or the posture target before there is one.
-  const JointVector& target = have_good_ ? last_good_ : secondary_.posture();
-  secondary_.offset(theta_, target, rate_);
-  rate_ *= Scalar(params_.recovery.retreat_gain);
-  // Position limits per joint, then one scaling to the speed limits: the direction is kept.
-  limits_.clamp_rate(theta_, dt, rate_, d.flags);
-  limits_.step(theta_, dt, rate_, lo_);
   // The multistep history does not hold across the retreat.
   integrator_.restart();
-  secondary_.offset(theta_, target, lo_);
-  return n_ == 0 ? Scalar(0) : lo_.cwiseAbs().maxCoeff();
+  // The last configuration that tracked, or the posture target before there is one.
+  const JointVector& target = have_good_ ? last_good_ : secondary_.posture();
+  return retreat_period(
+      limits_, params_.recovery, Scalar(params_.dt), target,
+      [&](const JointVector& q, const JointVector& t, JointVector& v) {
+        secondary_.offset(q, t, v);
+      },
+      theta_, rate_, lo_, d.flags);
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -720,16 +694,8 @@ bool DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::still(const Input
     held = held && !(in.torso_velocity.cwiseAbs().maxCoeff() > tol) &&
            !((in.torso_position - last_qb_).cwiseAbs().maxCoeff() > tol);
   }
-  for (int k = 0; k < 2; ++k) {
-    const Reference& r = in.reference[k];
-    const Reference& l = last_ref_[k];
-    held = held && !(r.linear_velocity.cwiseAbs().maxCoeff() > tol) &&
-           !(r.angular_velocity.cwiseAbs().maxCoeff() > tol) &&
-           !((r.position - l.position).cwiseAbs().maxCoeff() > tol) &&
-           !((r.rotation - l.rotation).cwiseAbs().maxCoeff() > tol);
-  }
+  held = references_still(in.reference, last_ref_, held, tol);
   last_qb_ = in.torso_position;
-  last_ref_ = in.reference;
   have_last_ = true;
   return held;
 }
@@ -792,16 +758,7 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
     recovery_.update(at_rest, eps_start, d.flags.position_limited,
                      gap <= Scalar(params_.recovery.retreat_tolerance), dt);
   }
-  const bool degraded = d.flags.orientation_singular || d.flags.numerical_failure ||
-                        d.flags.retreating ||
-                        (d.flags.damped && d.eps.maxCoeff() > Scalar(params_.degraded_error));
-  if (degraded) {
-    out.status = StepStatus::Degraded;
-  } else if (d.flags.velocity_limited || d.flags.position_limited || d.flags.task_scaled) {
-    out.status = StepStatus::Limited;
-  } else {
-    out.status = StepStatus::Ok;
-  }
+  out.status = period_status(d.flags, d.eps.maxCoeff(), Scalar(params_.degraded_error));
   return out.status;
 }
 
