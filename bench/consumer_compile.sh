@@ -1,18 +1,29 @@
 #!/usr/bin/env bash
 # What a user's file pays to compile: installs eacik from a build tree into a scratch prefix, then
-# compiles (g++ -O2, one translation unit) a file that includes <eacik/eacik.hpp> and builds a
-# solver, once with an instantiation the installed library precompiles (DynamicEacIk) and once
-# with one it does not (run-time sizes in float), reporting wall time and peak memory of each.
-#   BUILD_DIR=build  RUNS=3  bench/consumer_compile.sh
+# compiles (g++ -O2, one translation unit, -c) a file that loads a model and builds a solver:
+#   dynamic      <eacik/dynamic.hpp>, a DynamicEacIk (precompiled in the installed library)
+#   precompiled  <eacik/eacik.hpp>, a DynamicEacIk (precompiled)
+#   uncompiled   <eacik/eacik.hpp>, run-time sizes in float (instantiated in the file)
+# Each run compiles every variant once, in turn, so that the machine's load falls on all alike;
+# the summary gives each variant's median, min and max wall time and its peak memory.
+#   BUILD_DIR=build  RUNS=3  VARIANTS="dynamic precompiled uncompiled"  bench/consumer_compile.sh
+# BASELINE=<include directory of another version> adds the variant `baseline`: the precompiled
+# file against those headers (a variant that needs <eacik/dynamic.hpp> does not exist there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build}
 runs=${RUNS:-3}
+variants=(${VARIANTS:-dynamic precompiled uncompiled})
+[ -n "${BASELINE:-}" ] && variants+=(baseline)
 work=$(mktemp -d "${TMPDIR:-/tmp}/eacik-consumer.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" > /dev/null
 cat > "$work/consumer.cpp" <<'CPP'
+#ifdef DYNAMIC_HEADER
+#include <eacik/dynamic.hpp>
+#else
 #include <eacik/eacik.hpp>
+#endif
 #ifdef UNCOMPILED
 using Solver = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::RotationVector, float>;
 #else
@@ -28,12 +39,25 @@ int main(int argc, char** argv) {
   return ik.step(in, out) == eacik::StepStatus::RejectedInput ? 1 : 0;
 }
 CPP
-flags=(-std=c++17 -O2 -I"$work/prefix/include" -I/usr/include/eigen3 -c "$work/consumer.cpp")
-for variant in precompiled uncompiled; do
-  extra=()
-  [ "$variant" = uncompiled ] && extra=(-DUNCOMPILED)
-  for ((i = 1; i <= runs; ++i)); do
-    /usr/bin/time -f "$variant: %e s wall, %M kB peak" g++ "${flags[@]}" "${extra[@]}" \
-      -o "$work/consumer_$variant.o" 2>&1 | tail -n 1
+for ((i = 1; i <= runs; ++i)); do
+  for variant in "${variants[@]}"; do
+    flags=(-std=c++17 -O2 -I"$work/prefix/include" -I/usr/include/eigen3)
+    case $variant in
+      dynamic) flags+=(-DDYNAMIC_HEADER) ;;
+      precompiled) ;;
+      uncompiled) flags+=(-DUNCOMPILED) ;;
+      baseline) flags=(-std=c++17 -O2 -I"$BASELINE" -I/usr/include/eigen3) ;;
+      *) echo "unknown variant $variant" >&2 && exit 2 ;;
+    esac
+    /usr/bin/time -f "$variant %e %M" -a -o "$work/times" \
+      g++ "${flags[@]}" -c "$work/consumer.cpp" -o "$work/consumer_$variant.o"
+    tail -n 1 "$work/times" | awk '{printf "%s: %s s wall, %d MB peak\n", $1, $2, $3 / 1024}'
   done
+done
+echo "over $runs runs: median (min-max) wall, peak memory"
+for variant in "${variants[@]}"; do
+  awk -v v="$variant" '$1 == v {print $2, $3}' "$work/times" | sort -n | awk -v v="$variant" '
+    {t[NR] = $1; if ($2 > m) m = $2}
+    END {med = NR % 2 ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2
+         printf "%-12s %.2f s (%.2f-%.2f s), %d MB\n", v, med, t[1], t[NR], m / 1024}'
 done

@@ -34,6 +34,12 @@ const char* to_string(JointType type) {
   return "unknown";
 }
 
+Model::Model(const Model&) = default;
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(const Model&) = default;
+Model& Model::operator=(Model&&) noexcept = default;
+Model::~Model() = default;
+
 Model::Model(std::string name, std::string root_link, std::vector<Joint> joints,
              std::vector<Link> links, std::vector<std::string> fixed_joints)
     : name_(std::move(name)),

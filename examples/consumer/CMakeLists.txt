@@ -5,3 +5,7 @@ find_package(eacik REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE eacik::eacik)
 target_compile_definitions(consumer PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/humanoid_upper_body_22dof.urdf")
+# The same solver through the light header <eacik/dynamic.hpp>.
+add_executable(consumer_dynamic dynamic.cpp)
+target_link_libraries(consumer_dynamic PRIVATE eacik::eacik)
+target_compile_definitions(consumer_dynamic PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/humanoid_upper_body_22dof.urdf")

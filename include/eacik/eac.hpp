@@ -4,7 +4,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#ifdef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp: declared only, for the laws' workspaces
+namespace Eigen {
+template <typename MatrixType>
+class SelfAdjointEigenSolver;
+}  // namespace Eigen
+#else
 #include <Eigen/Eigenvalues>
+#endif
 
 #include <cmath>
 

@@ -6,14 +6,18 @@
 #include "eacik/solver.hpp"
 
 namespace eacik {
-extern template class DualArmSolver<3, 8, double>;
 extern template class DualArmSolver<Eigen::Dynamic, Eigen::Dynamic, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, RotationVector, double>;
+// eacik/dynamic.hpp declares DynamicEacIk only: each declaration here instantiates its class in
+// every file that includes this header, and the others need Eigen modules it leaves out.
+#ifndef EACIK_DYNAMIC_ONLY
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, EulerZYX, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ZnnLaw, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, DlsLaw, RotationVector, double>;
+extern template class DualArmSolver<3, 8, double>;
 extern template class DualArmIk<3, 8, EacLaw, RotationVector, double>;
 extern template class DualArmIk<3, 8, EacLaw, EulerZYX, double>;
 extern template class DualArmIk<3, 8, ZnnLaw, RotationVector, double>;
 extern template class DualArmIk<3, 8, DlsLaw, RotationVector, double>;
-extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, RotationVector, double>;
-extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, EulerZYX, double>;
-extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ZnnLaw, RotationVector, double>;
-extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, DlsLaw, RotationVector, double>;
+#endif
 }  // namespace eacik

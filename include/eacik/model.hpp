@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
 #include <Eigen/Geometry>
+#endif
 
 #include <optional>
 #include <string>
@@ -74,7 +76,7 @@ struct Joint {
   std::string child_link;   ///< URDF child link
   FrameTransform<double> placement;  ///< parent-joint frame (after its motion) to this joint frame
                                      ///< at q = 0, with fixed joints in between folded in
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< unit axis in this joint's frame
+  Eigen::Vector3d axis = Eigen::Vector3d(1.0, 0.0, 0.0);  ///< unit axis in this joint's frame
   double lower = 0.0;           ///< position limit [rad] or [m]; -inf for continuous
   double upper = 0.0;           ///< position limit [rad] or [m]; +inf for continuous
   double velocity_limit = 0.0;  ///< [rad/s] or [m/s] (> 0; +inf when the URDF gives none)
@@ -99,6 +101,13 @@ class Model {
   /// beyond kMaxPlacement), range, velocity limit or mimic is invalid.
   Model(std::string name, std::string root_link, std::vector<Joint> joints, std::vector<Link> links,
         std::vector<std::string> fixed_joints = {});
+  // Copies, moves and destruction as the compiler would define them, compiled in libeacik rather
+  // than in every file that holds a Model.
+  Model(const Model&);
+  Model(Model&&) noexcept;
+  Model& operator=(const Model&);
+  Model& operator=(Model&&) noexcept;
+  ~Model();
 
   const std::string& name() const { return name_; }                    ///< URDF robot name
   const std::string& root_link() const { return root_link_; }          ///< URDF root link

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
 #include <Eigen/Geometry>
+#endif
 
 #include <cmath>
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace eacik {
 
@@ -15,6 +16,13 @@ namespace eacik {
 /// G(s) = (w^2 + 2 xi w s) / (s^2 + 2 xi w s + w^2); unit DC gain, no steady lag on a ramp.
 template <typename Scalar = double>
 class CommandShaper {
+  // The discretization is computed in double whatever Scalar is. These aliases are double, but
+  // spelled as depending on Scalar so that the 6x6 arithmetic is compiled only where a shaper is
+  // built, not in every file that includes this header.
+  using Real = std::conditional_t<sizeof(Scalar) != 0, double, Scalar>;
+  using Matrix6d = Eigen::Matrix<Real, 6, 6>;
+  using Matrix2d = Eigen::Matrix<Real, 2, 2>;
+
  public:
   using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
 
@@ -22,7 +30,7 @@ class CommandShaper {
   CommandShaper(Scalar xi, Scalar omega, Scalar dt) : xi_(xi), omega_(omega), dt_(dt) {
     // exp of the augmented system d/dt [x; u; b] = [[A, B, 0], [0, 0, I], [0, 0, 0]] [x; u; b]
     // over dt, with input u(t) = u0 + b t, gives x(dt) = Phi x0 + G0 u0 + G1 b.
-    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+    Matrix6d M = Matrix6d::Zero();
     const double w = double(omega), z = double(xi);
     M(0, 1) = 1.0;
     M(1, 0) = -w * w;
@@ -31,13 +39,13 @@ class CommandShaper {
     M(1, 3) = 2.0 * z * w;
     M(2, 4) = 1.0;
     M(3, 5) = 1.0;
-    const Eigen::Matrix<double, 6, 6> E = expm(M * double(dt));
-    phi_ = E.block<2, 2>(0, 0).cast<Scalar>();
+    const Matrix6d E = expm(M * double(dt));
+    phi_ = E.template block<2, 2>(0, 0).template cast<Scalar>();
     // The equilibria of eq. 31 say (Phi + G0) [1; 0] = [1; 0] for a held input and
     // Phi [0; 1] + G0 [0; 1] + G1 [1; 0] = [dt; 1] for a ramp tracked; how far the input blocks
     // miss them measures the exponential's accuracy (advance_deviation() assumes them).
-    const Eigen::Matrix2d phi = E.block<2, 2>(0, 0), g0 = E.block<2, 2>(0, 2),
-                          g1 = E.block<2, 2>(0, 4);
+    const Matrix2d phi = E.template block<2, 2>(0, 0), g0 = E.template block<2, 2>(0, 2),
+                   g1 = E.template block<2, 2>(0, 4);
     const double hold[2] = {phi(0, 0) + g0(0, 0), phi(1, 0) + g0(1, 0)};
     const double d = double(dt);
     const double ramp[2] = {phi(0, 1) + g0(0, 1) + g1(0, 0), phi(1, 1) + g0(1, 1) + g1(1, 0)};
@@ -105,18 +113,18 @@ class CommandShaper {
 
  private:
   // Matrix exponential by scaling and squaring with a Taylor series (6x6, once at construction).
-  static Eigen::Matrix<double, 6, 6> expm(const Eigen::Matrix<double, 6, 6>& A) {
+  static Matrix6d expm(const Matrix6d& A) {
     const double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
     // Beyond this 2^squarings would overflow; a non-finite norm would be converted to int out of
     // range (undefined). Both give a NaN result, which discretization_error() reports.
     if (!(norm <= 1e300)) {
-      return Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
+      return Matrix6d::Constant(std::numeric_limits<double>::quiet_NaN());
     }
     int squarings = 0;
     if (norm > 0.25) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.25)));
-    const Eigen::Matrix<double, 6, 6> S = A / std::pow(2.0, squarings);
-    Eigen::Matrix<double, 6, 6> term = Eigen::Matrix<double, 6, 6>::Identity();
-    Eigen::Matrix<double, 6, 6> sum = term;
+    const Matrix6d S = A / std::pow(2.0, squarings);
+    Matrix6d term = Matrix6d::Identity();
+    Matrix6d sum = term;
     for (int k = 1; k <= 20; ++k) {
       term = term * S / double(k);
       sum += term;

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
 #include <Eigen/Eigenvalues>
+#endif
 
 #include <algorithm>
 #include <cmath>

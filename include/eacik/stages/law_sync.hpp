@@ -8,7 +8,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
 #include <Eigen/Eigenvalues>
+#endif
 
 #include <algorithm>
 #include <cmath>
