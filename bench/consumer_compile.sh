@@ -4,11 +4,14 @@
 #   dynamic      <eacik/dynamic.hpp>, a DynamicEacIk (precompiled in the installed library)
 #   precompiled  <eacik/eacik.hpp>, a DynamicEacIk (precompiled)
 #   uncompiled   <eacik/eacik.hpp>, run-time sizes in float (instantiated in the file)
+#   eigen        <Eigen/Core> alone and an empty main(): the floor of any file that uses Eigen
 # Each run compiles every variant once, in turn, so that the machine's load falls on all alike;
 # the summary gives each variant's median, min and max wall time and its peak memory.
 #   BUILD_DIR=build  RUNS=3  VARIANTS="dynamic precompiled uncompiled"  bench/consumer_compile.sh
 # BASELINE=<include directory of another version> adds the variant `baseline`: the precompiled
 # file against those headers (a variant that needs <eacik/dynamic.hpp> does not exist there).
+# INCLUDE=<directory> compiles against those headers instead of installing BUILD_DIR (the files
+# are only compiled, not linked: the same figures without a complete build tree).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build}
@@ -17,8 +20,13 @@ variants=(${VARIANTS:-dynamic precompiled uncompiled})
 [ -n "${BASELINE:-}" ] && variants+=(baseline)
 work=$(mktemp -d "${TMPDIR:-/tmp}/eacik-consumer.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-cmake --install "$build" --prefix "$work/prefix" > /dev/null
+include=${INCLUDE:-$work/prefix/include}
+[ -n "${INCLUDE:-}" ] || cmake --install "$build" --prefix "$work/prefix" > /dev/null
 cat > "$work/consumer.cpp" <<'CPP'
+#ifdef EIGEN_ONLY
+#include <Eigen/Core>
+int main() {}
+#else
 #ifdef DYNAMIC_HEADER
 #include <eacik/dynamic.hpp>
 #else
@@ -38,14 +46,16 @@ int main(int argc, char** argv) {
   auto out = ik.make_output();
   return ik.step(in, out) == eacik::StepStatus::RejectedInput ? 1 : 0;
 }
+#endif
 CPP
 for ((i = 1; i <= runs; ++i)); do
   for variant in "${variants[@]}"; do
-    flags=(-std=c++17 -O2 -I"$work/prefix/include" -I/usr/include/eigen3)
+    flags=(-std=c++17 -O2 -I"$include" -I/usr/include/eigen3)
     case $variant in
       dynamic) flags+=(-DDYNAMIC_HEADER) ;;
       precompiled) ;;
       uncompiled) flags+=(-DUNCOMPILED) ;;
+      eigen) flags+=(-DEIGEN_ONLY) ;;
       baseline) flags=(-std=c++17 -O2 -I"$BASELINE" -I/usr/include/eigen3) ;;
       *) echo "unknown variant $variant" >&2 && exit 2 ;;
     esac

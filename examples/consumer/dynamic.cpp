@@ -1,7 +1,7 @@
 // The same solver as main.cpp through the light header <eacik/dynamic.hpp>, which declares the
-// run-time-size EAC-IK that the installed library precompiles and compiles in about two thirds of
-// the time of <eacik/eacik.hpp> (docs/performance.md). Runs 100 periods toward a fixed pair of
-// references in front of the robot.
+// run-time-size EAC-IK that the installed library precompiles and leaves out what this file does
+// not need (docs/performance.md, "Compile cost for a user"). Runs 100 periods toward a fixed pair
+// of references, which need not be reachable: the step's output stays finite.
 #include <eacik/dynamic.hpp>
 
 #include <iostream>

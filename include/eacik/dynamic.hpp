@@ -4,7 +4,7 @@
 // <eacik/eacik.hpp> declares, but leaves out Eigen's Geometry and Eigenvalues modules, which that
 // solver needs only inside libeacik, and the other instances' extern template declarations, each
 // of which instantiates its class in every file that includes it: such a file compiles in about
-// two thirds of the time (docs/performance.md, "Compile cost for a user").
+// four fifths of the time (docs/performance.md, "Compile cost for a user").
 //
 // What needs the modules left out is declared but not usable in such a file: the kinematics'
 // evaluation (kinematics().compute()), make_solver(), solve_static(), the helpers of
