@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -129,8 +130,11 @@ int main(int argc, char** argv) {
       }
     };
     // The torso given, held where it starts (DualArmIk, recommended parameters).
-    for (eacik::Method m : {eacik::Method::EacIk, eacik::Method::Znn}) {
-      auto ik = eacik::make_solver<3, 8>(m, s.model, s.topo);
+    // (The precompiled instances, not make_solver: it would instantiate every method here.)
+    std::unique_ptr<eacik::DualArmSolver<3, 8>> given[] = {
+        std::make_unique<eacik::EacIk<3, 8>>(s.model, s.topo),
+        std::make_unique<eacik::ZnnIk<3, 8>>(s.model, s.topo)};
+    for (auto& ik : given) {
       ik->reset(s.start.segment<8>(3), s.start.tail<8>());
       const Eigen::Vector3d qb = s.start.head<3>();
       record(std::string(ik->method()) + "_torso_given", lean::run(*ik, phases, kDt, [&](auto& in) {
