@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
         {"lean", s.start_pose, s.target_pose, travel, travel + 3.0},
         {"away", s.target_pose, s.away, 0.5, 1.0},
         {"back", s.away, s.target_pose, travel, travel + 2 * crossing + 1.0}};
+    std::printf("phases: lean %.2f s, away 1 s, back %.2f s\n", phases[0].duration,
+                phases[2].duration);
     std::vector<Row> rows;
     const auto record = [&](const std::string& method, const std::vector<lean::PhaseResult>& res) {
       for (const lean::PhaseResult& r : res) {
