@@ -10,8 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -62,15 +60,6 @@ inline double beyond_reach(const eacik::Model& model, const eacik::DualArmTopolo
                            const Eigen::VectorXd& start_torso, const Pose& target) {
   return (target.position - shoulder(model, topo, k, start_torso)).norm() -
          reach_bound(model, topo, k);
-}
-
-/// Rotation angle between two rotations [rad].
-inline double angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  const Eigen::Matrix3d r = a.transpose() * b;
-  const double c = std::clamp(0.5 * (r.trace() - 1.0), -1.0, 1.0);
-  const double s =
-      0.5 * Eigen::Vector3d(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)).norm();
-  return std::atan2(s, c);
 }
 
 /// One phase: the references go from `from` to `to` along a quintic ramp of `ramp` s (0: at

@@ -158,7 +158,7 @@ class UpperBodyIk {
   Eigen::Matrix<Scalar, 12, 3> T_;
   Vector3 W_ = Vector3::Zero(), task_rate_ = Vector3::Zero();
   Matrix3 A_ = Matrix3::Identity();
-  bool weighted_ = false, diagnose_ = false;
+  bool diagnose_ = false;
   Scalar gain_ = 0;
   Scalar certify_ = 0;  // the certified bound on sigma_min(N) of the reported evaluation [-]
   LawReport<Scalar> report_;
@@ -385,8 +385,14 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::prepare(const JointVector& theta,
                          : Matrix3(so3_exp<Scalar>(Vector3(tau * r.angular_velocity)) * r.rotation);
     E[k] = pose_error<Orientation, Scalar>(p_ref, R_ref, tip_[k].position, tip_[k].rotation);
     Vector3 rate_o = Vector3::Zero();
-    J_[k] = tip_[k].jacobian;
-    bool ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]);
+    // The geometric Jacobian is the task Jacobian of a convention with geometric rows: no copy.
+    const TaskJacobian* J = &tip_[k].jacobian;
+    bool ok = true;
+    if constexpr (!Orientation::kGeometricRows) {
+      J_[k] = tip_[k].jacobian;
+      ok = Orientation::to_task_jacobian(tip_[k].rotation, J_[k]);
+      J = &J_[k];
+    }
     ok = ok && Orientation::template reference_rate<Scalar>(R_ref, tip_[k].rotation,
                                                             r.angular_velocity, rate_o);
     if (!ok) {
@@ -394,14 +400,15 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::prepare(const JointVector& theta,
       singular = true;
       J_[k] = tip_[k].jacobian;
       J_[k].template bottomRows<3>().setZero();
+      J = &J_[k];
       E[k].template tail<3>().setZero();
       rate_o.setZero();
     }
     a_.template segment<3>(6 * k) = r.linear_velocity;
     a_.template segment<3>(6 * k + 3) = rate_o;
     // Hand k's rows of the stack: the torso's columns, then its own arm's.
-    S_.block(6 * k, 0, 6, nb_) = J_[k].leftCols(nb_);
-    S_.block(6 * k, offset_[k], 6, na_[k]) = J_[k].rightCols(na_[k]);
+    S_.block(6 * k, 0, 6, nb_) = J->leftCols(nb_);
+    S_.block(6 * k, offset_[k], 6, na_[k]) = J->rightCols(na_[k]);
   }
   task_.e1 = E[0];
   task_.e2 = E[1];
