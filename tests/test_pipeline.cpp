@@ -216,6 +216,55 @@ TEST(LimitAwareSolve, AnUnreachableTaskIsScaledWithItsDirectionKept) {
   EXPECT_GT(achieved.dot(t.x), 0.0);
 }
 
+// A secondary rate (posture) in the task's null space with one joint over its speed limit, and a
+// task rate near zero (the hands on target): the part that does not scale is outside the box at
+// every task scale, and no joint bounds the scale below 1. The joint over its limit is held at
+// the bound it crossed and the others make up for it; none of them is held. (The reference
+// algorithm's choice, the joint of the smallest upper scale, held joint 0, inside its box, at a
+// bound; with joint 3 held too no free set was left, and the solve fell back to all joints free,
+// the task scaled to zero and joint 3 at -0.8. On the robots, the joints that made up for such
+// holds carried the hands away, and on a 7-joint arm the holds alternated between opposite
+// bounds period after period.)
+struct LinearTaskWithSecondary {
+  Eigen::Matrix<double, 2, 4> A;
+  Eigen::Vector2d x;
+  Eigen::Vector4d u;  // in the null space of A
+  Eigen::Vector4d last_task = Eigen::Vector4d::Zero();
+  void solve(const Eigen::Vector4d* free, const Eigen::Vector4d* fixed, Eigen::Vector4d& rate) {
+    Eigen::Matrix<double, 2, 4> Aw = A;
+    Eigen::Vector4d b = u;
+    if (free) {
+      Aw = A * free->asDiagonal();
+      b = *fixed + u.cwiseProduct(*free);
+    }
+    const Eigen::Matrix2d G = Aw * Aw.transpose();
+    last_task = Aw.transpose() * G.ldlt().solve(x);
+    rate = b + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * b));
+  }
+  void task_part(Eigen::Vector4d& task) const { task = last_task; }
+};
+
+TEST(LimitAwareSolve, AJointOverItsSpeedLimitInTheNullSpaceIsHeldAlone) {
+  LinearTaskWithSecondary t;
+  t.A << 1, 1, 0.5, 0, 0, 1, 1, 1;
+  t.x << -1e-6, 2e-6;  // the task part moves joint 3 inward: its upper scale is not the least
+  t.u << -0.6, 0.4, 0.4, -0.8;  // 0.4 (-1, 1, 0, -1) + 0.4 (-0.5, 0, 1, -1)
+  ASSERT_LT((t.A * t.u).norm(), 1e-15);
+  const Eigen::Vector4d vmax(1, 1, 1, 0.5);
+  for (const bool stuck_first : {false, true}) {
+    eacik::SaturatedSolve<4, double> sns(vmax, 1, 4, 2, stuck_first);
+    Eigen::Vector4d lo = -vmax, hi = vmax, rate;
+    const auto rep = sns.solve(lo, hi, t, rate);
+    EXPECT_EQ(rep.saturated, 1) << rate.transpose();
+    EXPECT_EQ(rate[3], -0.5);
+    EXPECT_EQ(sns.free(), Eigen::Vector4d(1, 1, 1, 0));
+    EXPECT_EQ(rep.scale, 1.0);
+    EXPECT_TRUE((rate.array() <= hi.array()).all() && (rate.array() >= lo.array()).all())
+        << rate.transpose();
+    EXPECT_MAT_NEAR(Eigen::Vector2d(t.A * rate), t.x, 1e-12);  // the task is kept exactly
+  }
+}
+
 // On the robot: with one arm joint at its upper limit and the target beyond it, the solve holds
 // that joint (no rate outward), says so, and keeps every joint inside its limits.
 TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndSaysSo) {

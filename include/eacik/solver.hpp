@@ -189,6 +189,9 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   std::array<Vector6, 2> a_;            // a_k = Ykr' - J2k thb'
   TaskState<Scalar> task_;
   ArmInverses<Scalar> inverses_;
+  // The free joints (1) of each arm's inverse in inverses_, valid since the last prepare().
+  JointVector factored_free_;
+  std::array<bool, 2> factored_{{false, false}};
   HandPoses<NA, Scalar> poses_;  // filled for a law that reads them
   LawReport<Scalar> law_report_;
   SaturationReport<Scalar> saturation_report_;
@@ -277,7 +280,21 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
     if (ik.secondary_.needs_inverses(user != nullptr) || ik.law_.needs_inverses()) {
       const Scalar lambda2 =
           Scalar(ik.params_.secondary.arm_damping * ik.params_.secondary.arm_damping);
-      for (int k = 0; k < 2; ++k) ik.inverses_.factor(k, *terms.free_jacobian[k], lambda2);
+      for (int k = 0; k < 2; ++k) {
+        // An arm whose free joints are those of its last factorization at this state keeps its
+        // inverse: the limit-aware solve holds one joint a pass, in one arm.
+        auto last = ik.secondary_.arm(ik.factored_free_, k);
+        const bool same = free ? (last.array() == terms.arm(*free, k).array()).all()
+                               : (last.array() == Scalar(1)).all();
+        if (ik.factored_[k] && same) continue;
+        ik.inverses_.factor(k, *terms.free_jacobian[k], lambda2);
+        if (free) {
+          last = terms.arm(*free, k);
+        } else {
+          last.setOnes();
+        }
+        ik.factored_[k] = true;
+      }
     }
     ik.secondary_.compute(theta, terms.jacobian, terms.free_jacobian, ik.a_, user, free, fixed,
                           ik.inverses_, ik.u_);
@@ -350,7 +367,9 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
   last_good_.setZero(n_);
   q1_.setZero(na_[0]);
   q2_.setZero(na_[1]);
-  for (JointVector* v : {&u_, &rate_, &theta_start_, &lo_, &hi_, &correction_}) v->setZero(n_);
+  for (JointVector* v : {&u_, &rate_, &theta_start_, &lo_, &hi_, &correction_, &factored_free_}) {
+    v->setZero(n_);
+  }
   theta_ = JointVector::Zero(n_).cwiseMax(lower).cwiseMin(upper);
   dev_c_.setZero(n_);
   theta_dot_c_.setZero(n_);
@@ -487,6 +506,7 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::prepare(const Joi
   q1_ = theta.head(na_[0]);
   q2_ = theta.tail(na_[1]);
   kin_.compute(qb_, q1_, q2_, tip_[0], tip_[1]);
+  factored_ = {false, false};  // new Jacobians: the inverses are factored again
   bool singular = false;
   std::array<Vector6, 2> E;
   for (int k = 0; k < 2; ++k) {

@@ -230,7 +230,8 @@ class SaturatedSolve {
         // first, the one furthest out: the smallest upper scale may belong to a joint inside its
         // box, and holding that one at a bound moves it for nothing. The relative-first law asks
         // for it (its first solve at rest held five joints of a 6- and a 7-joint arm otherwise);
-        // the other laws keep the reference algorithm's choice.
+        // the other laws keep the reference algorithm's choice where a joint bounds the scale
+        // inside [0, 1), and hold the stuck joint first elsewhere (below).
         int stuck = -1;
         Scalar stuck_excess = 0;
         for (int i = begin_[g]; i < end_[g]; ++i) {
@@ -264,7 +265,19 @@ class SaturatedSolve {
         const Scalar fit = (s_min > s_max || !(s_max >= Scalar(0)) || s_min > Scalar(1))
                                ? Scalar(0)
                                : std::min(s_max, Scalar(1));
-        if (stuck_first_ && stuck >= 0) critical = stuck;
+        // The reference algorithm's choice means something where the joint of the smallest upper
+        // scale bounds the scale inside [0, 1): held at its bound, it lets the task scale further.
+        // Elsewhere the part of the rate that does not scale is outside the box, and that joint
+        // either is inside its box at every scale (held at a bound, it would move for nothing,
+        // and the joints that make up for it carry the hands off their target) or is out at
+        // every scale like others. The joint furthest out is held then, whatever the law: a
+        // joint over its speed limit in the posture's null-space motion had two others held at
+        // opposite bounds, the other way round every period (a two-period cycle of the IK state),
+        // and a second joint pushed out by the compensation of the first could leave fewer free
+        // joints than task rows, and the solve fell back to the task scaled to zero.
+        if ((stuck_first_ || !(s_max >= Scalar(0) && s_max < Scalar(1))) && stuck >= 0) {
+          critical = stuck;
+        }
         // The bound the critical joint crosses (or the nearer one, when neither is crossed at
         // this scale): where it is held, and what sets the scale.
         const bool up =
