@@ -3,13 +3,16 @@
 // A template over the solver type (any DualArmIk), so tests and benchmarks share it.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <limits>
@@ -287,16 +290,24 @@ struct EpisodeResult {
   bool finite = true;      ///< no NaN/inf in any output
   bool limits_ok = true;   ///< speeds and positions within the limits every period
   bool recovered = false;  ///< both hands held within tolerance after the return
-  bool pinned = false;     ///< a joint ends within 1e-6 of a position limit
+  /// A joint ends within 1e-6 of a position limit, other than at the posture optimum below.
+  bool pinned = false;
+  /// Joints that end within 1e-6 of a position limit in an episode that recovered, where the
+  /// posture objective, projected into the arm's task null space, moves them outward: the
+  /// constrained optimum of the posture on the task's self-motion, not a wind-up (see
+  /// at_posture_optimum()); not counted as pinned.
+  int at_limit_optimum = 0;
   double recover_time = std::numeric_limits<double>::infinity();  ///< after the return [s]
   double bound = 0;                                               ///< the recovery time allowed [s]
   std::array<double, 2> ik_p{{0, 0}}, ik_a{{0, 0}};    ///< final errors at theta [m], [rad]
   std::array<double, 2> cmd_p{{0, 0}}, cmd_a{{0, 0}};  ///< final errors at theta_c [m], [rad]
   std::array<long, 4> status{{0, 0, 0, 0}};  ///< periods Ok, Limited, Degraded, RejectedInput
+  long substeps = 0;                         ///< integration sub-steps over all periods
   eacik::StepStatus final_status = eacik::StepStatus::Ok;
   double max_speed_ratio = 0;  ///< max |theta_c'| / limit [-]
   double max_violation = 0;    ///< max distance outside the position limits [rad] or [m]
   std::string pinned_joints;   ///< names of the pinned joints
+  std::string optimum_joints;  ///< names of the joints of at_limit_optimum
   double final_error() const { return std::max({cmd_p[0], cmd_p[1], ik_p[0], ik_p[1]}); }
   double final_angle() const { return std::max({cmd_a[0], cmd_a[1], ik_a[0], ik_a[1]}); }
   bool passed() const {
@@ -304,6 +315,41 @@ struct EpisodeResult {
            final_status != eacik::StepStatus::Degraded;
   }
 };
+
+/// Whether joint j of arm k, at its `lower` (or upper) position limit at (qb, q_left, q_right),
+/// is held there by the posture objective itself: its rate k_p (pi / range_i)^2 (q*_i - q_i)
+/// (range 2 pi for a continuous joint, which goes to the nearest turn), projected by the arm's
+/// damped null-space projector I - J^T (J J^T + lambda^2 I)^-1 J (as SecondaryStage::compute()
+/// with every joint free), moves joint j outward by more than 1e-9 rad/s and the posture target
+/// q*_j lies inside the limits. There, with the hand on its target, the posture cost decreases
+/// along the self-motion only past the limit: the joint rests at the constrained optimum of the
+/// posture objective, and releasing it would only bring it back.
+inline bool at_posture_optimum(const GeneratedRobot& r, const eacik::SolverParams& params,
+                               const Eigen::VectorXd& posture, const Eigen::VectorXd& qb,
+                               const Eigen::VectorXd& q_left, const Eigen::VectorXd& q_right, int k,
+                               int j, bool lower) {
+  if (!(params.secondary.posture_gain > 0)) return false;
+  const int na = r.kin.na(k), offset = k == 0 ? 0 : r.kin.na(0);
+  const Eigen::VectorXd& lo = r.kin.arm_lower(k);
+  const Eigen::VectorXd& hi = r.kin.arm_upper(k);
+  const Eigen::VectorXd& q = k == 0 ? q_left : q_right;
+  if (!(posture[offset + j] > lo[j] && posture[offset + j] < hi[j])) return false;
+  auto tl = r.kin.make_tip(0), tr = r.kin.make_tip(1);
+  r.kin.compute(qb, q_left, q_right, tl, tr);
+  const Eigen::MatrixXd J = (k == 0 ? tl : tr).jacobian.rightCols(na);
+  Eigen::VectorXd z(na);
+  for (int i = 0; i < na; ++i) {
+    const bool bounded = std::isfinite(lo[i]) && std::isfinite(hi[i]);
+    const double range = bounded ? hi[i] - lo[i] : 2 * M_PI;
+    double d = posture[offset + i] - q[i];
+    if (!bounded) d = std::remainder(d, 2 * M_PI);
+    z[i] = params.secondary.posture_gain * (M_PI * M_PI) / (range * range) * d;
+  }
+  const double l2 = params.secondary.arm_damping * params.secondary.arm_damping;
+  const Eigen::MatrixXd A = J * J.transpose() + l2 * Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::VectorXd p = z - J.transpose() * A.ldlt().solve(J * z);
+  return lower ? p[j] < -1e-9 : p[j] > 1e-9;
+}
 
 /// Runs one episode with `Solver` at dt = params.dt; inputs rounded to the solver's Scalar,
 /// errors measured in double. After the return the run ends once both hands have stayed within
@@ -376,6 +422,7 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
     for (int k = 0; k < 2; ++k) in.reference[k] = ref[k].template cast<Scalar>();
     const eacik::StepStatus st = ik.step(in, out);
     ++res.status[static_cast<int>(st)];
+    res.substeps += out.diagnostics.substeps;
     res.final_status = st;
     const bool finite = out.command_position.allFinite() && out.command_velocity.allFinite() &&
                         out.ik_position.allFinite() && out.ik_velocity.allFinite();
@@ -416,12 +463,25 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
     }
   }
   res.limits_ok = res.max_speed_ratio <= 1 + slack && res.max_violation <= 0;
+  // A joint at a limit at the end is pinned, unless the episode recovered and the posture
+  // objective itself holds it there (at_posture_optimum()). The wind-up this check is for (an arm
+  // held at its limits with a hand 0.03-0.4 m off a reachable target) never recovers: every joint
+  // at a limit there counts. So does one in a recovered episode that the posture would move
+  // inward: what holds it at the limit is then not the posture's optimum.
+  const Eigen::VectorXd posture = ik.posture().template cast<double>();
+  const Eigen::VectorXd th = out.ik_position.template cast<double>();
   for (int j = 0; j < n; ++j) {
-    const double th = double(out.ik_position[j]);
-    if (std::abs(th - lo[j]) <= 1e-6 || std::abs(th - hi[j]) <= 1e-6) {
+    const bool lower = std::abs(th[j] - lo[j]) <= 1e-6;
+    if (!lower && !(std::abs(th[j] - hi[j]) <= 1e-6)) continue;
+    const int k = j < na0 ? 0 : 1, i = k == 0 ? j : j - na0;
+    const std::string name = r.kin.arm_names(k)[i] + (lower ? " (lower) " : " (upper) ");
+    if (res.recovered &&
+        at_posture_optimum(r, params, posture, qb_next, th.head(na0), th.tail(na1), k, i, lower)) {
+      ++res.at_limit_optimum;
+      res.optimum_joints += name;
+    } else {
       res.pinned = true;
-      const int k = j < na0 ? 0 : 1;
-      res.pinned_joints += r.kin.arm_names(k)[k == 0 ? j : j - na0] + " ";
+      res.pinned_joints += name;
     }
   }
   return res;
@@ -430,6 +490,7 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
 /// What a sweep of episodes found, per variant.
 struct VariantReport {
   int episodes = 0, passed = 0, recovered = 0, pinned = 0, degraded = 0, out_of_reach = 0;
+  int at_optimum = 0;  ///< episodes with a joint at a limit at the posture's optimum
   std::vector<double> final_errors, final_angles, recover_times;
 };
 
@@ -477,30 +538,55 @@ struct SweepReport {
       o << "[ episodes ] " << method << " | " << to_string(Variant(v)) << " | " << r.episodes
         << " | recovered " << r.recovered << " | passed " << r.passed << " | final error median "
         << median(r.final_errors) << " m / " << median(r.final_angles) << " rad, max " << max_e
-        << " m / " << max_a << " rad | pinned " << r.pinned << " | degraded " << r.degraded
-        << " | out of reach " << r.out_of_reach << " | recovery median " << median(r.recover_times)
-        << " s\n";
+        << " m / " << max_a << " rad | pinned " << r.pinned << " | at a limit, posture optimum "
+        << r.at_optimum << " | degraded " << r.degraded << " | out of reach " << r.out_of_reach
+        << " | recovery median " << median(r.recover_times) << " s\n";
     }
     return o.str();
   }
 };
 
-/// Runs the episodes of `seeds` with `Solver`; robots drawn with `constraints`.
+/// EACIK_EPISODE_LOG=<file>: every episode of a sweep appends a line to it as it ends (for long
+/// runs on demand, whose counts can be read at any time):
+/// method,seed,variant,passed,recovered,pinned,at_optimum,degraded,unsafe,final_error_m,
+/// final_angle_rad,recover_time_s,periods,substeps,run_ms.
+inline void log_episode(const char* method, std::uint64_t seed, Variant v, const EpisodeResult& r,
+                        double run_ms) {
+  const char* path = std::getenv("EACIK_EPISODE_LOG");
+  if (!path || !*path) return;
+  if (std::FILE* f = std::fopen(path, "a")) {
+    std::fprintf(f, "%s,%llu,%s,%d,%d,%d,%d,%d,%d,%.3g,%.3g,%.4g,%ld,%ld,%.1f\n", method,
+                 static_cast<unsigned long long>(seed), to_string(v), int(r.passed()),
+                 int(r.recovered), int(r.pinned), r.at_limit_optimum,
+                 int(r.final_status == eacik::StepStatus::Degraded), int(!r.finite || !r.limits_ok),
+                 r.final_error(), r.final_angle(), r.recover_time,
+                 r.status[0] + r.status[1] + r.status[2] + r.status[3], r.substeps, run_ms);
+    std::fclose(f);
+  }
+}
+
+/// Runs the episodes of `seeds` with `Solver`; robots drawn with `constraints`. `method` names
+/// the solver in EACIK_EPISODE_LOG.
 template <typename Solver>
 SweepReport sweep(const SeedRange& seeds, const eacik::SolverParams& params,
                   const SpecConstraints& constraints = {}, const Tolerance& tol = {},
-                  double after_return = -1) {
+                  double after_return = -1, const char* method = "") {
   SweepReport rep;
   for (long i = 0; i < seeds.count; ++i) {
     const std::uint64_t seed = seeds.first + std::uint64_t(i);
     const GeneratedRobot robot(random_robot_spec(seed, constraints));
     const Episode e = make_episode(robot, seed);
+    const auto t0 = std::chrono::steady_clock::now();
     const EpisodeResult res = run_episode<Solver>(robot, e, params, tol, after_return);
+    log_episode(
+        method, seed, e.variant, res,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     VariantReport& v = rep.variants[static_cast<int>(e.variant)];
     ++v.episodes;
     v.passed += res.passed();
     v.recovered += res.recovered;
     v.pinned += res.pinned;
+    v.at_optimum += res.at_limit_optimum > 0;
     v.degraded += res.final_status == eacik::StepStatus::Degraded;
     v.out_of_reach += e.out_of_reach;
     v.final_errors.push_back(res.final_error());
@@ -520,7 +606,9 @@ SweepReport sweep(const SeedRange& seeds, const eacik::SolverParams& params,
       << " rad; final status " << eacik::to_string(res.final_status) << "; periods ok "
       << res.status[0] << " limited " << res.status[1] << " degraded " << res.status[2]
       << " rejected " << res.status[3]
-      << "; pinned: " << (res.pinned ? res.pinned_joints : std::string("none")) << "; finite "
+      << "; pinned: " << (res.pinned ? res.pinned_joints : std::string("none"))
+      << "; at a limit, posture optimum: "
+      << (res.at_limit_optimum > 0 ? res.optimum_joints : std::string("none")) << "; finite "
       << res.finite << ", speed ratio " << res.max_speed_ratio << ", limit violation "
       << res.max_violation << "\n";
     rep.first_failures += o.str();

@@ -32,7 +32,7 @@ eacik::SolverParams params() {
 template <typename Solver>
 void expect_recovery(const char* method, long count) {
   const SeedRange seeds = eacik_test::seed_range(1, count);
-  const SweepReport rep = eacik_test::sweep<Solver>(seeds, params());
+  const SweepReport rep = eacik_test::sweep<Solver>(seeds, params(), {}, {}, -1, method);
   std::cout << rep.table(method);
   EXPECT_EQ(rep.failures, 0) << rep.failures << " of " << seeds.count << " episodes failed:\n"
                              << rep.first_failures;
@@ -99,6 +99,46 @@ TEST(EpisodeHarness, DrawsEveryVariant) {
   for (int count : seen) EXPECT_GT(count, 10);
 }
 
+// Euler ZYX, seed 76 (torso motion, a 7-joint left arm whose shoulder roll and forearm yaw move
+// at 0.5 rad/s at most): after the return the posture's null-space motion asked 0.78 rad/s of
+// the forearm yaw. The limit-aware solve held the shoulder roll and the forearm yaw at opposite
+// speed limits, the other way round every period: the IK state alternated between two
+// configurations and the hand error between 6.1e-5 and 1.04e-4 m, never recovered. Holding the
+// joint over its limit alone (SaturatedSolve) ends it.
+TEST(EpisodeRegression, EulerZyxSeed76EndsWithoutATwoPeriodCycle) {
+  const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(76));
+  const eacik_test::Episode e = eacik_test::make_episode(robot, 76);
+  ASSERT_EQ(e.variant, eacik_test::Variant::TorsoMotion);
+  const auto res = eacik_test::run_episode<EacEuler>(robot, e, params());
+  EXPECT_TRUE(res.recovered) << "final error " << res.final_error() << " m";
+  EXPECT_TRUE(res.passed());
+}
+
+// Seed 41 at rest on its start: the posture's null-space motion of the 7-joint right arm asks
+// 0.57 rad/s of its shoulder roll (limit 0.5 rad/s). The limit-aware solve held seven other
+// joints for it at their speed limits, and EAC-IK, which solves both arms as one, carried the left
+// hand 0.87 mm off the target it was on in the first period. Holding the joint over its limit
+// alone keeps both hands on their targets.
+template <typename Solver>
+void expect_first_period_on_target(const char* method) {
+  const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(41));
+  eacik_test::Episode e = eacik_test::make_episode(robot, 41);
+  e.variant = eacik_test::Variant::PastWorkspace;
+  e.away = e.start.poses;
+  e.t_hold = 1e-3;  // one period
+  e.t_out = 0;
+  const auto res = eacik_test::run_episode<Solver>(robot, e, params(), {}, 0.0);
+  EXPECT_EQ(res.status[0] + res.status[1] + res.status[2] + res.status[3], 1);
+  EXPECT_LT(std::max(res.ik_p[0], res.ik_p[1]), 1e-6) << method;
+  EXPECT_LT(std::max(res.ik_a[0], res.ik_a[1]), 1e-5) << method;
+}
+TEST(EpisodeRegression, Seed41FirstPeriodAtRestKeepsTheHands) {
+  expect_first_period_on_target<Eac>("eac");
+  expect_first_period_on_target<EacEuler>("eac_euler");
+  expect_first_period_on_target<Znn>("znn");
+  expect_first_period_on_target<Dls>("dls");
+}
+
 TEST(EpisodeHarness, HoldsTheStartEac) {
   expect_held<Eac>("eac");
 }
@@ -123,10 +163,10 @@ TEST(EpisodeSafety, Dls) {
 }
 
 // The recovery criterion (docs/reliability.md, "Robot-like generated models and the limit
-// episodes"): not yet met by these sweeps (every method recovers in 99-100 of 100, but one or two
-// episodes end with a joint resting at a limit: the counts per method and variant are there), so
-// they run on demand only: --gtest_also_run_disabled_tests, EACIK_EPISODES=100000 for more. The
-// fixed-size sweep (test_episodes_fixed.cpp) meets it and runs in ctest.
+// episodes"): every method passes seeds 1-100 (the counts per method and variant are there). The
+// sweeps take 0.4-1.5 s an episode, so they run on demand only: --gtest_also_run_disabled_tests,
+// EACIK_EPISODES=100000 for more, EACIK_EPISODE_LOG=<file> for a line per episode. The
+// fixed-size sweep (test_episodes_fixed.cpp) asserts the criterion in ctest.
 TEST(Episodes, DISABLED_EacRecovers) {
   expect_recovery<Eac>("eac", kEpisodes);
 }
