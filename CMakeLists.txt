@@ -62,6 +62,11 @@ target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 # include/eacik/instances.hpp declares (src/instances/), installed with it so that a user's file
 # that includes the headers does not instantiate the pipeline again.
 file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
+if(EACIK_SANITIZE)
+  # The sanitizer build runs the memory-safety test set only (tests/CMakeLists.txt), which uses
+  # none of these: a test that did would fail to link.
+  list(FILTER EACIK_INSTANCE_SOURCES EXCLUDE REGEX "/(eac_euler_dynamic|znn_dynamic|eac_float_[a-z]+)\\.cpp$")
+endif()
 add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp src/xml_check.cpp
                   ${EACIK_INSTANCE_SOURCES})
 add_library(eacik::eacik ALIAS eacik)

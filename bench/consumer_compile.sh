@@ -3,7 +3,8 @@
 # compiles (g++ -O2, one translation unit, -c) a file that loads a model and builds a solver:
 #   dynamic      <eacik/dynamic.hpp>, a DynamicEacIk (precompiled in the installed library)
 #   precompiled  <eacik/eacik.hpp>, a DynamicEacIk (precompiled)
-#   uncompiled   <eacik/eacik.hpp>, run-time sizes in float (instantiated in the file)
+#   float        <eacik/eacik.hpp>, a DynamicEacIk in float (precompiled)
+#   uncompiled   <eacik/eacik.hpp>, run-time-size ZNN with Euler ZYX (instantiated in the file)
 #   eigen        <Eigen/Core> alone and an empty main(): the floor of any file that uses Eigen
 # Each run compiles every variant once, in turn, so that the machine's load falls on all alike;
 # the summary gives each variant's median, min and max wall time and its peak memory.
@@ -32,7 +33,9 @@ int main() {}
 #else
 #include <eacik/eacik.hpp>
 #endif
-#ifdef UNCOMPILED
+#if defined(UNCOMPILED)
+using Solver = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
+#elif defined(FLOAT_SOLVER)
 using Solver = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::RotationVector, float>;
 #else
 using Solver = eacik::DynamicEacIk;
@@ -55,6 +58,7 @@ for ((i = 1; i <= runs; ++i)); do
       dynamic) flags+=(-DDYNAMIC_HEADER) ;;
       precompiled) ;;
       uncompiled) flags+=(-DUNCOMPILED) ;;
+      float) flags+=(-DFLOAT_SOLVER) ;;
       eigen) flags+=(-DEIGEN_ONLY) ;;
       baseline) flags=(-std=c++17 -O2 -I"$BASELINE" -I/usr/include/eigen3) ;;
       *) echo "unknown variant $variant" >&2 && exit 2 ;;

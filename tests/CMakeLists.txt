@@ -2,15 +2,21 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
-# One executable per file, linked with the library and its precompiled solver instances.
+# One executable per file, linked with the library and its precompiled solver instances. COST
+# (seconds, about) makes ctest start the file's tests first: the long ones then run beside the
+# many short ones instead of after them.
 function(eacik_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE eacik_instances eacik_warnings GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
                                            EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_COST)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # Robot-like generated models (robot_generator.hpp) for the tests that use them.
@@ -30,7 +36,7 @@ eacik_add_test(test_generated_robots SOURCES test_generated_robots.cpp LIBS eaci
 # new replaced, and the malloc family wrapped by the linker in the program's objects and the static
 # eacik library (NoAlloc.CountSeesTheLibrarysAllocations fails where that does not hold).
 set(eacik_count_malloc -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=posix_memalign,--wrap=aligned_alloc)
-eacik_add_test(test_no_alloc SOURCES test_no_alloc.cpp stress.cpp count_new.cpp)
+eacik_add_test(test_no_alloc SOURCES test_no_alloc.cpp stress.cpp count_new.cpp COST 20)
 target_link_options(test_no_alloc PRIVATE ${eacik_count_malloc})
 if(EACIK_SANITIZE)
   # Instrumented, a step costs some thirty times as much: 10^3 steps per configuration, and the
@@ -44,13 +50,13 @@ eacik_add_test(test_eac_pieces SOURCES test_eac_pieces.cpp)
 eacik_add_test(test_solver SOURCES test_solver.cpp)
 eacik_add_test(test_baselines SOURCES test_baselines.cpp)
 eacik_add_test(test_pipeline SOURCES test_pipeline.cpp)
-eacik_add_test(test_sync SOURCES test_sync.cpp LIBS eacik_test_robots)
-eacik_add_test(test_upper_body SOURCES test_upper_body.cpp LIBS eacik_test_robots)
+eacik_add_test(test_sync SOURCES test_sync.cpp LIBS eacik_test_robots COST 140)
+eacik_add_test(test_upper_body SOURCES test_upper_body.cpp LIBS eacik_test_robots COST 60)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 # The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
 # instantiated here (in files of their own, which compile in parallel).
 eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
-               test_episodes_float.cpp LIBS eacik_test_robots)
+               test_episodes_float.cpp LIBS eacik_test_robots COST 25)
 # The solver in float (instantiated here: the precompiled instances are double only).
 eacik_add_test(test_float SOURCES test_float.cpp count_new.cpp)
 target_link_options(test_float PRIVATE ${eacik_count_malloc})

@@ -152,7 +152,9 @@ bool make_case(const GeneratedRobot& r, std::uint64_t seed, LeanCase& out) {
 TEST(UpperBody, ReachesWhatOnlyATorsoMotionMakesReachable) {
   int cases = 0;
   std::ostringstream log;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  // Robots 1-10; EACIK_EPISODES and EACIK_EPISODE_SEED choose others (episodes.hpp).
+  const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 10);
+  for (std::uint64_t seed = seeds.first; seed < seeds.first + std::uint64_t(seeds.count); ++seed) {
     eacik_test::SpecConstraints c;
     c.torso_joints = 1 + int(seed % 3);
     const GeneratedRobot r(eacik_test::random_robot_spec(seed, c));
@@ -220,8 +222,8 @@ TEST(UpperBody, ReachesWhatOnlyATorsoMotionMakesReachable) {
                                  });
     EXPECT_GT(fixed[0].final_p[std::size_t(lc.hand)], lc.beyond - 1e-9) << "seed " << seed;
   }
-  // 8 of the 10 robots have one (robots 6 and 9 none within 100 draws): a guard on the draw.
-  EXPECT_GE(cases, 7) << "of 10 robots had a lean case";
+  // 8 of robots 1-10 have one (robots 6 and 9 none within 100 draws): a guard on the draw.
+  EXPECT_GE(cases, 7 * seeds.count / 10) << "of " << seeds.count << " robots had a lean case";
   std::cout << cases << " lean cases\n" << log.str();
 }
 

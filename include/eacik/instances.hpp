@@ -14,10 +14,17 @@ extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, Rotation
 extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, EulerZYX, double>;
 extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, ZnnLaw, RotationVector, double>;
 extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, DlsLaw, RotationVector, double>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, SyncLaw, RotationVector, double>;
 extern template class DualArmSolver<3, 8, double>;
 extern template class DualArmIk<3, 8, EacLaw, RotationVector, double>;
 extern template class DualArmIk<3, 8, EacLaw, EulerZYX, double>;
 extern template class DualArmIk<3, 8, ZnnLaw, RotationVector, double>;
 extern template class DualArmIk<3, 8, DlsLaw, RotationVector, double>;
+extern template class DualArmIk<3, 8, SyncLaw, RotationVector, double>;
+// EAC-IK in single precision (Scalar = float), run-time and the shipped robot's sizes.
+extern template class DualArmSolver<Eigen::Dynamic, Eigen::Dynamic, float>;
+extern template class DualArmIk<Eigen::Dynamic, Eigen::Dynamic, EacLaw, RotationVector, float>;
+extern template class DualArmSolver<3, 8, float>;
+extern template class DualArmIk<3, 8, EacLaw, RotationVector, float>;
 #endif
 }  // namespace eacik
