@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -412,6 +413,16 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
   std::array<eacik::PoseReference<double>, 2> ref, ref_next;
   Eigen::VectorXd qb_next(nb), qbd_next(nb);
   double within_since = -1;
+  // EACIK_EPISODE_TRACE=<file>: a line every 10 periods (time, status, flags, eps, hand errors at
+  // theta, the joints at a position limit), for tracing one episode (EACIK_EPISODE_ONLY).
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
+  if (const char* path = std::getenv("EACIK_EPISODE_TRACE")) trace.reset(std::fopen(path, "w"));
+  if (trace) {
+    std::fprintf(trace.get(),
+                 "t,status,retreating,position_limited,velocity_limited,task_scaled,"
+                 "damped,saturated,task_scale,eps1,eps2,eps3,left_p,right_p,left_a,"
+                 "right_a,at_limit\n");
+  }
   const double end = e.t_return() + (after_return >= 0 ? after_return : res.bound);
   const long steps = std::lround(end / dt);
   for (long i = 0; i < steps; ++i) {
@@ -449,6 +460,24 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
         (which == 0 ? res.ik_p : res.cmd_p)[k] = ep;
         (which == 0 ? res.ik_a : res.cmd_a)[k] = ea;
       }
+    }
+    if (trace && i % 10 == 0) {
+      const auto& d = out.diagnostics;
+      std::fprintf(trace.get(),
+                   "%.3f,%d,%d,%d,%d,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,", t, int(st),
+                   int(d.flags.retreating), int(d.flags.position_limited),
+                   int(d.flags.velocity_limited), int(d.flags.task_scaled), int(d.flags.damped),
+                   d.saturated, double(d.task_scale), double(d.eps[0]), double(d.eps[1]),
+                   double(d.eps[2]), res.ik_p[0], res.ik_p[1], res.ik_a[0], res.ik_a[1]);
+      for (int j = 0; j < n; ++j) {
+        const double th = double(out.ik_position[j]);
+        if (th <= lo[j] + 1e-6 || th >= hi[j] - 1e-6) {
+          const int k = j < na0 ? 0 : 1;
+          std::fprintf(trace.get(), "%s%s ", r.kin.arm_names(k)[j - k * na0].c_str(),
+                       th <= lo[j] + 1e-6 ? "-" : "+");
+        }
+      }
+      std::fprintf(trace.get(), "\n");
     }
     if (t + dt < e.t_return()) continue;
     const bool within = res.final_error() <= tol.position && res.final_angle() <= tol.orientation;
