@@ -163,19 +163,20 @@ TEST(Pipeline, MethodsSwitchAtRunTimeBehindOneInterface) {
 struct LinearTask {
   Eigen::Matrix<double, 2, 4> A;
   Eigen::Vector2d x;
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();  // a secondary rate, in the null space of A
   Eigen::Vector4d last_task = Eigen::Vector4d::Zero();
   int solves = 0;
   void solve(const Eigen::Vector4d* free, const Eigen::Vector4d* fixed, Eigen::Vector4d& rate) {
     ++solves;
     Eigen::Matrix<double, 2, 4> Aw = A;
-    Eigen::Vector4d held = Eigen::Vector4d::Zero();
+    Eigen::Vector4d b = u;  // the part that does not scale: u on the free joints, the held rates
     if (free) {
       Aw = A * free->asDiagonal();
-      held = *fixed;
+      b = *fixed + u.cwiseProduct(*free);
     }
     const Eigen::Matrix2d G = Aw * Aw.transpose();
     last_task = Aw.transpose() * G.ldlt().solve(x);
-    rate = held + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * held));
+    rate = b + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * b));
   }
   void task_part(Eigen::Vector4d& task) const { task = last_task; }
 };
@@ -225,27 +226,8 @@ TEST(LimitAwareSolve, AnUnreachableTaskIsScaledWithItsDirectionKept) {
 // the task scaled to zero and joint 3 at -0.8. On the robots, the joints that made up for such
 // holds carried the hands away, and on a 7-joint arm the holds alternated between opposite
 // bounds period after period.)
-struct LinearTaskWithSecondary {
-  Eigen::Matrix<double, 2, 4> A;
-  Eigen::Vector2d x;
-  Eigen::Vector4d u;  // in the null space of A
-  Eigen::Vector4d last_task = Eigen::Vector4d::Zero();
-  void solve(const Eigen::Vector4d* free, const Eigen::Vector4d* fixed, Eigen::Vector4d& rate) {
-    Eigen::Matrix<double, 2, 4> Aw = A;
-    Eigen::Vector4d b = u;
-    if (free) {
-      Aw = A * free->asDiagonal();
-      b = *fixed + u.cwiseProduct(*free);
-    }
-    const Eigen::Matrix2d G = Aw * Aw.transpose();
-    last_task = Aw.transpose() * G.ldlt().solve(x);
-    rate = b + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * b));
-  }
-  void task_part(Eigen::Vector4d& task) const { task = last_task; }
-};
-
 TEST(LimitAwareSolve, AJointOverItsSpeedLimitInTheNullSpaceIsHeldAlone) {
-  LinearTaskWithSecondary t;
+  LinearTask t;
   t.A << 1, 1, 0.5, 0, 0, 1, 1, 1;
   t.x << -1e-6, 2e-6;  // the task part moves joint 3 inward: its upper scale is not the least
   t.u << -0.6, 0.4, 0.4, -0.8;  // 0.4 (-1, 1, 0, -1) + 0.4 (-0.5, 0, 1, -1)
