@@ -227,17 +227,8 @@ UpperBodyIk<NB, NA, Orientation, Scalar>::UpperBodyIk(const Model& model,
   for (int i = 0; i < n_; ++i) {
     if (model.joints()[joints[i]].type == JointType::Continuous) continuous_.push_back(i);
   }
-  // The posture target and weights as for DualArmIk's arms (SecondaryStage): mid-range, weighted
-  // (pi / range)^2, a continuous joint counting as a range of 2 pi.
-  constexpr double kPi = 3.14159265358979323846;
-  posture_.resize(n_);
-  posture_weight_.resize(n_);
-  for (int i = 0; i < n_; ++i) {
-    const bool bounded = std::isfinite(double(lower[i])) && std::isfinite(double(upper[i]));
-    posture_[i] = bounded ? Scalar(0.5) * (lower[i] + upper[i]) : Scalar(0);
-    const Scalar range = bounded ? upper[i] - lower[i] : Scalar(2 * kPi);
-    posture_weight_[i] = range > Scalar(0) ? Scalar(kPi * kPi) / (range * range) : Scalar(0);
-  }
+  // The posture target and weights as for DualArmIk's arms (stages/secondary.hpp).
+  default_posture(lower, upper, posture_, posture_weight_);
   // The reported evaluation's smallest eigenvalue is certified as in EacLaw.
   certify_ = Scalar(params_.eac.singular_threshold);
   const double singular = params_.integration.substep_singular;

@@ -69,6 +69,25 @@ struct ArmInverses {
 
 /// The secondary stage of both arms (NA joints each, Dynamic allowed): the posture target and
 /// its weights, and the workspace of u.
+/// The default posture objective over joints with limits [lower, upper]: each joint's target
+/// mid-range (0 for a continuous joint), weighted (pi / range)^2 so that a short-range joint does
+/// not take up the null-space motion and run into its limits; a continuous joint counts as a
+/// range of 2 pi. `posture` and `weight` are resized to the joints' count.
+template <typename Limits, typename Vector>
+void default_posture(const Limits& lower, const Limits& upper, Vector& posture, Vector& weight) {
+  using Scalar = typename Vector::Scalar;
+  constexpr double kPi = 3.14159265358979323846;
+  const Eigen::Index n = lower.size();
+  posture.resize(n);
+  weight.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const bool bounded = std::isfinite(double(lower[i])) && std::isfinite(double(upper[i]));
+    posture[i] = bounded ? Scalar(0.5) * (lower[i] + upper[i]) : Scalar(0);
+    const Scalar range = bounded ? upper[i] - lower[i] : Scalar(2 * kPi);
+    weight[i] = range > Scalar(0) ? Scalar(kPi * kPi) / (range * range) : Scalar(0);
+  }
+}
+
 template <int NA, typename Scalar>
 class SecondaryStage {
  public:
@@ -86,19 +105,8 @@ class SecondaryStage {
         lower_(lower),
         upper_(upper),
         continuous_(std::move(continuous)) {
-    constexpr double kPi = 3.14159265358979323846;
-    const int n = na1 + na2;
-    posture_.resize(n);
-    posture_weight_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      const bool bounded = std::isfinite(double(lower[i])) && std::isfinite(double(upper[i]));
-      posture_[i] = bounded ? Scalar(0.5) * (lower[i] + upper[i]) : Scalar(0);
-      // Range weighting (pi / range)^2: a short-range joint must not take up the null-space
-      // motion and run into its limits; a continuous joint counts as a range of 2 pi.
-      const Scalar range = bounded ? upper[i] - lower[i] : Scalar(2 * kPi);
-      posture_weight_[i] = range > Scalar(0) ? Scalar(kPi * kPi) / (range * range) : Scalar(0);
-    }
-    z_.setZero(n);
+    default_posture(lower, upper, posture_, posture_weight_);
+    z_.setZero(na1 + na2);
   }
 
   /// True when u needs the per-arm inverses (feedforward or an objective this period).
