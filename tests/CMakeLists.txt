@@ -56,7 +56,7 @@ eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
 # The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
 # instantiated here (in files of their own, which compile in parallel).
 eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
-               test_episodes_float.cpp LIBS eacik_test_robots COST 25)
+               test_episodes_float.cpp LIBS eacik_test_robots COST 60)
 # The solver in float (instantiated here: the precompiled instances are double only).
 eacik_add_test(test_float SOURCES test_float.cpp count_new.cpp)
 target_link_options(test_float PRIVATE ${eacik_count_malloc})

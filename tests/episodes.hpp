@@ -413,15 +413,20 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
   std::array<eacik::PoseReference<double>, 2> ref, ref_next;
   Eigen::VectorXd qb_next(nb), qbd_next(nb);
   double within_since = -1;
-  // EACIK_EPISODE_TRACE=<file>: a line every 10 periods (time, status, flags, eps, hand errors at
-  // theta, the joints at a position limit), for tracing one episode (EACIK_EPISODE_ONLY).
+  // EACIK_EPISODE_TRACE=<file>: a line every EACIK_EPISODE_TRACE_EVERY periods (10 unless set:
+  // time, status, flags, eps, hand errors at theta, the largest IK joint speed over its limit and
+  // the joint it is on, each arm's smallest singular value at theta, the joints at a position
+  // limit), for tracing one episode (EACIK_EPISODE_ONLY).
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
+  long trace_every = 10;
   if (const char* path = std::getenv("EACIK_EPISODE_TRACE")) trace.reset(std::fopen(path, "w"));
+  if (const char* v = std::getenv("EACIK_EPISODE_TRACE_EVERY"))
+    trace_every = std::max(1L, std::atol(v));
   if (trace) {
     std::fprintf(trace.get(),
                  "t,status,retreating,position_limited,velocity_limited,task_scaled,"
                  "damped,saturated,task_scale,eps1,eps2,eps3,left_p,right_p,left_a,"
-                 "right_a,at_limit\n");
+                 "right_a,speed_ratio,fastest,left_sigma,right_sigma,at_limit\n");
   }
   const double end = e.t_return() + (after_return >= 0 ? after_return : res.bound);
   const long steps = std::lround(end / dt);
@@ -461,7 +466,7 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
         (which == 0 ? res.ik_a : res.cmd_a)[k] = ea;
       }
     }
-    if (trace && i % 10 == 0) {
+    if (trace && i % trace_every == 0) {
       const auto& d = out.diagnostics;
       std::fprintf(trace.get(),
                    "%.3f,%d,%d,%d,%d,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,", t, int(st),
@@ -469,6 +474,23 @@ EpisodeResult run_episode(const GeneratedRobot& r, const Episode& e,
                    int(d.flags.velocity_limited), int(d.flags.task_scaled), int(d.flags.damped),
                    d.saturated, double(d.task_scale), double(d.eps[0]), double(d.eps[1]),
                    double(d.eps[2]), res.ik_p[0], res.ik_p[1], res.ik_a[0], res.ik_a[1]);
+      int fastest = 0;
+      double speed = 0;
+      for (int j = 0; j < n; ++j) {
+        const double ratio = std::abs(double(out.ik_velocity[j])) / vmax[j];
+        if (ratio > speed) {
+          speed = ratio;
+          fastest = j;
+        }
+      }
+      const int fk = fastest < na0 ? 0 : 1;
+      StartPose at;
+      at.qb = qb;
+      at.q[0] = out.ik_position.head(na0).template cast<double>();
+      at.q[1] = out.ik_position.tail(na1).template cast<double>();
+      std::fprintf(trace.get(), "%.4g,%s,%.4g,%.4g,", speed,
+                   r.kin.arm_names(fk)[fastest - fk * na0].c_str(), arm_sigma_min(r, at, 0),
+                   arm_sigma_min(r, at, 1));
       for (int j = 0; j < n; ++j) {
         const double th = double(out.ik_position[j]);
         if (th <= lo[j] + 1e-6 || th >= hi[j] - 1e-6) {

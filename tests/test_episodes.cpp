@@ -16,9 +16,9 @@ using EacEuler = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
 using Znn = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>;
 using Dls = eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>;
 
-// Episodes per method (EACIK_EPISODES overrides): the recovery sweeps, and the safety sweeps that
-// run in ctest (fewer: each episode is several seconds of simulated time).
-constexpr long kEpisodes = 100;
+// Episodes per method in ctest (EACIK_EPISODES overrides): the recovery sweeps (seeds 1-50), and
+// the safety sweeps (fewer: they add no recovery criterion).
+constexpr long kEpisodes = 50;
 #ifdef EACIK_SAFETY_EPISODES
 constexpr long kSafetyEpisodes = EACIK_SAFETY_EPISODES;
 #else
@@ -139,6 +139,39 @@ TEST(EpisodeRegression, Seed41FirstPeriodAtRestKeepsTheHands) {
   expect_first_period_on_target<Dls>("dls");
 }
 
+// Limit traps on the way back (traced with EACIK_EPISODE_TRACE): the target out of reach through
+// a limit, or with the torso turned away, was reachable on another IK branch and tracked there,
+// so the last configuration that tracked any references was the away one. After the return the
+// arm met a limit on the way back, and the retreat led to the away configuration, from which the
+// task ran into the same trap (seed 515, EAC-IK: left_wrist_roll at its lower limit, 4.3 cm off
+// to the end; 465, DLS: 0.32 m; 218, ZNN: the right elbow straight, 6.0 cm). The retreat now goes
+// to the configuration that tracked the references held before the excursion. Two traps had no
+// joint at a limit, so no stall was seen: seed 615 (EAC-IK, past the workspace) left the right
+// arm singular (sigma_min 8e-5) with the task scaled to 0.18 and both hands 1.5-2.3 cm off, the
+// IK state still; seed 587 (ZNN, torso motion) left the undamped left arm singular (sigma_min
+// 2e-7), its task scaled to 4e-8, the hand 0.15 m off. Both targets had been tracked at the
+// start, so they are reachable, and that now counts as a trap.
+template <typename Solver>
+void expect_recovered(std::uint64_t seed, eacik_test::Variant variant, const char* method) {
+  const eacik_test::GeneratedRobot robot(eacik_test::random_robot_spec(seed));
+  const eacik_test::Episode e = eacik_test::make_episode(robot, seed);
+  ASSERT_EQ(e.variant, variant) << method << " seed " << seed;
+  const auto res = eacik_test::run_episode<Solver>(robot, e, params());
+  EXPECT_TRUE(res.recovered) << method << " seed " << seed << ": final error " << res.final_error()
+                             << " m";
+  EXPECT_TRUE(res.passed()) << method << " seed " << seed;
+}
+TEST(EpisodeRegression, TheRetreatGoesBackToTheHoldBeforeTheExcursion) {
+  expect_recovered<Eac>(515, eacik_test::Variant::ThroughLimit, "eac");
+  expect_recovered<EacEuler>(719, eacik_test::Variant::ThroughLimit, "eac_euler");
+  expect_recovered<Dls>(465, eacik_test::Variant::ThroughLimit, "dls");
+  expect_recovered<Znn>(218, eacik_test::Variant::TorsoMotion, "znn");
+}
+TEST(EpisodeRegression, AStallOffAReachableTargetWithNoJointAtALimitRetreats) {
+  expect_recovered<Eac>(615, eacik_test::Variant::PastWorkspace, "eac");
+  expect_recovered<Znn>(587, eacik_test::Variant::TorsoMotion, "znn");
+}
+
 TEST(EpisodeHarness, HoldsTheStartEac) {
   expect_held<Eac>("eac");
 }
@@ -163,20 +196,19 @@ TEST(EpisodeSafety, Dls) {
 }
 
 // The recovery criterion (docs/reliability.md, "Robot-like generated models and the limit
-// episodes"): every method passes seeds 1-100 (the counts per method and variant are there). The
-// sweeps take 0.4-1.5 s an episode, so they run on demand only: --gtest_also_run_disabled_tests,
-// EACIK_EPISODES=100000 for more, EACIK_EPISODE_LOG=<file> for a line per episode. The
-// fixed-size sweep (test_episodes_fixed.cpp) asserts the criterion in ctest.
-TEST(Episodes, DISABLED_EacRecovers) {
+// episodes"), every method on seeds 1-50 in ctest (0.4-1.1 s an episode); the counts of larger
+// runs are there. EACIK_EPISODES=100000 and EACIK_EPISODE_SEED for more, EACIK_EPISODE_LOG=<file>
+// for a line per episode.
+TEST(Episodes, EacRecovers) {
   expect_recovery<Eac>("eac", kEpisodes);
 }
-TEST(Episodes, DISABLED_EacEulerZyxRecovers) {
+TEST(Episodes, EacEulerZyxRecovers) {
   expect_recovery<EacEuler>("eac_euler", kEpisodes);
 }
-TEST(Episodes, DISABLED_ZnnRecovers) {
+TEST(Episodes, ZnnRecovers) {
   expect_recovery<Znn>("znn", kEpisodes);
 }
-TEST(Episodes, DISABLED_DlsRecovers) {
+TEST(Episodes, DlsRecovers) {
   expect_recovery<Dls>("dls", kEpisodes);
 }
 

@@ -335,6 +335,46 @@ TEST(Recovery, StallStartsOneRetreatPerStillTarget) {
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(off.update(true, 0.5, true, false, dt));
 }
 
+// The retreat's target: the configuration that tracked the references now commanded while they
+// held still (the hold before an excursion, not the excursion's), else the last that tracked any,
+// else the fallback; untracked periods change nothing, and the oldest hold is forgotten first.
+TEST(Recovery, RetreatGoesToTheConfigurationThatTrackedTheseReferences) {
+  using Targets = eacik::RetreatTargets<Eigen::Dynamic, Eigen::Dynamic, double>;
+  Targets t;
+  t.resize(3, 1);
+  const Eigen::VectorXd fallback = Eigen::VectorXd::Constant(3, -1.0);
+  const Eigen::VectorXd torso = Eigen::VectorXd::Zero(1);
+  auto refs = [](double x) {
+    Targets::References r;
+    r[0].position << x, 0.2, 0.0;
+    r[1].position << x, -0.2, 0.0;
+    return r;
+  };
+  auto q = [](double v) { return Eigen::VectorXd::Constant(3, v); };
+  EXPECT_EQ(t.target(refs(0.3), torso, fallback), fallback);  // nothing tracked yet
+  t.record(q(1), refs(0.3), torso, true, true);               // hold A
+  t.record(q(2), refs(0.3), torso, true, true);               // A, later
+  t.record(q(5), refs(0.3), torso, false, true);              // A, not tracked: ignored
+  t.record(q(3), refs(0.4), torso, true, false);              // moving toward B
+  t.record(q(4), refs(0.5), torso, true, true);               // hold B (another branch, say)
+  EXPECT_EQ(t.target(refs(0.3), torso, fallback), q(2));      // back at A: A's configuration
+  EXPECT_EQ(t.target(refs(0.5), torso, fallback), q(4));
+  EXPECT_EQ(t.target(refs(0.4), torso, fallback), q(4));  // never held: the last that tracked
+  EXPECT_TRUE(t.tracked(refs(0.3), torso));               // known reachable
+  EXPECT_FALSE(t.tracked(refs(0.4), torso));
+  // The same references with the torso elsewhere are another hold.
+  EXPECT_EQ(t.target(refs(0.3), Eigen::VectorXd::Constant(1, 0.1), fallback), q(4));
+  Targets::References r = refs(0.3);
+  r[1].rotation = Eigen::AngleAxisd(1e-3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_EQ(t.target(r, torso, fallback), q(4));
+  // kHolds more holds forget A; clear() forgets everything.
+  for (int i = 0; i < Targets::kHolds; ++i) t.record(q(10 + i), refs(1.0 + i), torso, true, true);
+  EXPECT_EQ(t.target(refs(0.3), torso, fallback), q(10 + Targets::kHolds - 1));
+  EXPECT_EQ(t.target(refs(1.0), torso, fallback), q(10));
+  t.clear();
+  EXPECT_EQ(t.target(refs(1.0), torso, fallback), fallback);
+}
+
 // A solver held against a still target out of reach retreats at most once (whether it does
 // depends on a joint meeting its limit on the way), inside the limits, then stretches toward the
 // target again and stays there; with recovery off it never retreats.

@@ -145,10 +145,10 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // The period's integration, by the law (sub-steps, limits inside the solve): the step's
   // diagnostics and flags.
   void integrate(const Input& in, Diagnostics& d);
-  // The period as a retreat out of a limit trap: theta toward the last configuration that tracked
-  // (the posture target before there is one), inside the limits; returns the distance left, max
-  // over joints [rad] or [m].
-  Scalar retreat(Diagnostics& d);
+  // The period as a retreat out of a limit trap: theta toward the configuration that tracked these
+  // inputs (RetreatTargets), inside the limits; returns the distance left, max over joints [rad]
+  // or [m].
+  Scalar retreat(const Input& in, Diagnostics& d);
   // Whether the references and the torso held still since the last period (and remember them).
   bool still(const Input& in);
   void shape(Output& out, StepFlags& flags);
@@ -199,10 +199,8 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   TorsoVector qb_;
   ArmVector q1_, q2_;
   JointVector u_, rate_, theta_start_, lo_, hi_, correction_;
-  // The last configuration that tracked its references (max eps below recovery.stall_error, no
-  // joint held at a position limit): where a retreat goes (the posture target before there is one).
-  JointVector last_good_;
-  bool have_good_ = false;
+  // Where a retreat goes: the configurations that tracked (keyed by the references and the torso).
+  RetreatTargets<kJoints, NB, Scalar> retreat_targets_;
   // The last period's inputs, for still().
   TorsoVector last_qb_;
   std::array<Reference, 2> last_ref_;
@@ -365,7 +363,7 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
   task_.gamma = Scalar(params_.task.gamma);
   qb_.setZero(nb_);
   last_qb_.setZero(nb_);
-  last_good_.setZero(n_);
+  retreat_targets_.resize(n_, nb_);
   q1_.setZero(na_[0]);
   q2_.setZero(na_[1]);
   for (JointVector* v : {&u_, &rate_, &theta_start_, &lo_, &hi_, &correction_, &factored_free_}) {
@@ -395,7 +393,7 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::reset(const ArmVe
   substeps_.restart();
   recovery_.reset();
   have_last_ = false;
-  have_good_ = false;
+  retreat_targets_.clear();
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -688,13 +686,14 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const I
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
-Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(Diagnostics& d) {
+Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(const Input& in,
+                                                                         Diagnostics& d) {
   d.flags.retreating = true;
   d.substeps = 1;
   // The multistep history does not hold across the retreat.
   integrator_.restart();
-  // The last configuration that tracked, or the posture target before there is one.
-  const JointVector& target = have_good_ ? last_good_ : secondary_.posture();
+  const JointVector& target =
+      retreat_targets_.target(in.reference, in.torso_position, secondary_.posture());
   return retreat_period(
       limits_, params_.recovery, Scalar(params_.dt), target,
       [&](const JointVector& q, const JointVector& t, JointVector& v) {
@@ -759,24 +758,19 @@ StepStatus DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::step(const 
   // trap while one lasts (gap: the distance it has left).
   Scalar gap = std::numeric_limits<Scalar>::infinity();
   if (recovery_.retreating()) {
-    gap = retreat(d);
+    gap = retreat(in, d);
   } else {
     integrate(in, d);
   }
   // 3. The shaper and the command's limits.
   shape(out, d.flags);
-  // 4. A stall against a limit, with the inputs still, starts a retreat from the next period on.
+  // 4. A stall in a trap, with the inputs still, starts a retreat from the next period on; a
+  // configuration that tracked is remembered (speed limits may bind there, as while the posture
+  // objective moves a slow joint).
   if (params_.recovery.enabled) {
     const bool at_rest = still(in);
-    // A configuration that tracked: the error small and no joint held at a position limit (speed
-    // limits may bind, as while the posture objective moves a slow joint).
-    if (!d.flags.retreating && !(eps_start > Scalar(params_.recovery.stall_error)) &&
-        !d.flags.position_limited) {
-      last_good_ = theta_start_;
-      have_good_ = true;
-    }
-    recovery_.update(at_rest, eps_start, d.flags.position_limited,
-                     gap <= Scalar(params_.recovery.retreat_tolerance), dt);
+    recovery_.end_period(retreat_targets_, theta_start_, in.reference, in.torso_position, at_rest,
+                         eps_start, d.flags, gap, dt);
   }
   out.status = period_status(d.flags, d.eps.maxCoeff(), Scalar(params_.degraded_error));
   return out.status;

@@ -112,7 +112,7 @@ class UpperBodyIk {
              JointVector& rate, StepFlags& flags);
   void integrate(const Input& in, Diagnostics& d);
   // The period as a retreat out of a limit trap (as DualArmIk's); returns the distance left.
-  Scalar retreat(Diagnostics& d);
+  Scalar retreat(const Input& in, Diagnostics& d);
   // v = target - theta, a continuous joint toward the nearest turn of its target.
   void offset(const JointVector& theta, const JointVector& target, JointVector& v) const;
   InputFault check_input(const Input& in) const;
@@ -166,9 +166,10 @@ class UpperBodyIk {
   typename Kinematics::TorsoVector qb_;
   typename Kinematics::ArmVector q1_, q2_;
   JointVector u_, z_, rate_, theta_start_, lo_, hi_, correction_, posture_, posture_weight_;
-  // The last configuration that tracked (where a retreat goes), and the last references.
-  JointVector last_good_;
-  bool have_good_ = false;
+  // Where a retreat goes (keyed by the references alone: the torso is solved), and the last
+  // references.
+  RetreatTargets<kJoints, 0, Scalar> retreat_targets_;
+  typename RetreatTargets<kJoints, 0, Scalar>::Key no_key_;  // the empty key
   std::array<Reference, 2> last_ref_;
   bool have_last_ = false;
 };
@@ -258,9 +259,10 @@ UpperBodyIk<NB, NA, Orientation, Scalar>::UpperBodyIk(const Model& model,
   qb_.setZero(nb_);
   q1_.setZero(na_[0]);
   q2_.setZero(na_[1]);
-  for (JointVector* v : {&u_, &z_, &rate_, &theta_start_, &lo_, &hi_, &correction_, &last_good_}) {
+  for (JointVector* v : {&u_, &z_, &rate_, &theta_start_, &lo_, &hi_, &correction_}) {
     v->setZero(n_);
   }
+  retreat_targets_.resize(n_, 0);
   theta_ = JointVector::Zero(n_).cwiseMax(lower).cwiseMin(upper);
   dev_c_.setZero(n_);
   theta_dot_c_.setZero(n_);
@@ -300,7 +302,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::reset(const JointVector& q) {
   substeps_.restart();
   recovery_.reset();
   have_last_ = false;
-  have_good_ = false;
+  retreat_targets_.clear();
 }
 
 template <int NB, int NA, typename Orientation, typename Scalar>
@@ -680,11 +682,11 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::offset(const JointVector& theta,
 }
 
 template <int NB, int NA, typename Orientation, typename Scalar>
-Scalar UpperBodyIk<NB, NA, Orientation, Scalar>::retreat(Diagnostics& d) {
+Scalar UpperBodyIk<NB, NA, Orientation, Scalar>::retreat(const Input& in, Diagnostics& d) {
   d.flags.retreating = true;
   d.substeps = 1;
   integrator_.restart();
-  const JointVector& target = have_good_ ? last_good_ : posture_;
+  const JointVector& target = retreat_targets_.target(in.reference, no_key_, posture_);
   return retreat_period(
       limits_, params_.recovery, Scalar(params_.dt), target,
       [&](const JointVector& q, const JointVector& t, JointVector& v) { offset(q, t, v); }, theta_,
@@ -722,7 +724,7 @@ StepStatus UpperBodyIk<NB, NA, Orientation, Scalar>::step(const Input& in, Outpu
   const Scalar eps_start = task_.max_error();
   Scalar gap = std::numeric_limits<Scalar>::infinity();
   if (recovery_.retreating()) {
-    gap = retreat(d);
+    gap = retreat(in, d);
   } else {
     integrate(in, d);
   }
@@ -731,13 +733,8 @@ StepStatus UpperBodyIk<NB, NA, Orientation, Scalar>::step(const Input& in, Outpu
   if (params_.recovery.enabled) {
     const bool at_rest = references_still(in.reference, last_ref_, have_last_, Scalar(1e-9));
     have_last_ = true;
-    if (!d.flags.retreating && !(eps_start > Scalar(params_.recovery.stall_error)) &&
-        !d.flags.position_limited) {
-      last_good_ = theta_start_;
-      have_good_ = true;
-    }
-    recovery_.update(at_rest, eps_start, d.flags.position_limited,
-                     gap <= Scalar(params_.recovery.retreat_tolerance), Scalar(params_.dt));
+    recovery_.end_period(retreat_targets_, theta_start_, in.reference, no_key_, at_rest, eps_start,
+                         d.flags, gap, Scalar(params_.dt));
   }
   out.status = period_status(d.flags, d.eps.maxCoeff(), Scalar(params_.degraded_error));
   return out.status;

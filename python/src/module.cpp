@@ -392,7 +392,7 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::RecoveryParams, progress,
                    "a fall of the error by this fraction is progress")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_gain,
-                   "joint-space gain of the retreat toward the last tracking configuration [1/s]")
+                   "joint-space gain of the retreat toward a configuration that tracked [1/s]")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_tolerance,
                    "the retreat ends with every joint this close to its target [rad] or [m]")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_time, "... or after this long [s]")

@@ -1,10 +1,13 @@
 // Stage 5b, the way out of a limit trap: a first-order solve cannot leave some configurations
 // where a joint is held at a position limit (an arm straight against its elbow limit, where the
 // task has no first-order direction that bends it; a non-redundant arm on another IK branch than
-// the target's, behind a limit). When the references and the torso hold still, the error stops
-// falling and a joint stays held at a position limit for `stall_time`, the arm retreats in joint
-// space toward the last configuration that tracked its references (the posture target before
-// there is one), then the task resumes from there. One retreat per still target: the next needs
+// the target's, behind a limit), nor some singular ones off a reachable target (an arm left
+// straight by a target past its reach). When the references and the torso hold still, the error
+// stops falling and, for `stall_time`, a joint stays held at a position limit or the references
+// are ones a remembered configuration tracked (so reachable), the arm retreats in joint
+// space toward the configuration that tracked the references now commanded, when they were held
+// still before (RetreatTargets; else the last configuration that tracked any, else the posture
+// target), then the task resumes from there. One retreat per still target: the next needs
 // the references or the torso to move first, so that an unreachable target held still gives one
 // retreat, not a cycle of them.
 #pragma once
@@ -64,7 +67,8 @@ class StallRecovery {
 
   /// After a period of dt [s] with the given inputs: `still` when the references and the torso
   /// held still through it, eps_max the largest weighted error at its start [w], `held` when a
-  /// joint was held at a position limit. `arrived`: every joint within retreat_tolerance of the
+  /// joint was held at a position limit or the references are known reachable
+  /// (RetreatTargets::tracked). `arrived`: every joint within retreat_tolerance of the
   /// retreat's target. True when a retreat starts with the next period.
   bool update(bool still, Scalar eps_max, bool held, bool arrived, Scalar dt) {
     if (!p_.enabled) return false;
@@ -102,6 +106,23 @@ class StallRecovery {
     return true;
   }
 
+  /// The stage after a period that started at q with these inputs (the references, the torso as
+  /// `key` of `targets`): remembers q in `targets` where the period tracked (max eps at its start
+  /// within stall_error, no joint held at a position limit, no retreat), and counts the period
+  /// toward a stall where a joint was held at a position limit or a remembered configuration
+  /// tracked these references (they are reachable: an error that stays is a trap even with no
+  /// joint held, as for a singular arm). `gap`: the retreat's distance left, max over joints
+  /// [rad] or [m] (inf when none). True when a retreat starts with the next period.
+  template <typename Targets>
+  bool end_period(Targets& targets, const typename Targets::Joints& q,
+                  const typename Targets::References& refs, const typename Targets::Key& key,
+                  bool still, Scalar eps_max, const StepFlags& flags, Scalar gap, Scalar dt) {
+    const bool small = !(eps_max > Scalar(p_.stall_error));
+    const bool trapped = flags.position_limited || (still && !small && targets.tracked(refs, key));
+    targets.record(q, refs, key, small && !flags.retreating && !flags.position_limited, still);
+    return update(still, eps_max, trapped, gap <= Scalar(p_.retreat_tolerance), dt);
+  }
+
  private:
   RecoveryParams p_;
   bool retreating_ = false;
@@ -109,6 +130,104 @@ class StallRecovery {
   Scalar stalled_ = 0;  // how long the stall has lasted [s]
   Scalar elapsed_ = 0;  // how long the retreat has lasted [s]
   Scalar start_ = 0;    // the error at the stall window's start [w]
+};
+
+/// Where a retreat goes. A target reachable on another IK branch is tracked there, so the last
+/// configuration that tracked any references can lie on the far side of the trap met on the way
+/// back; the configuration that tracked the references now commanded does not. Kept: for each of
+/// the last kHolds holds (references and torso key still), the last configuration that tracked
+/// it; and the last configuration that tracked anything. NJ joints, a key of NK entries (the
+/// given torso; none where the torso is solved). No allocation after resize().
+template <int NJ, int NK, typename Scalar>
+class RetreatTargets {
+ public:
+  static constexpr int kHolds = 8;  ///< holds remembered (the oldest is forgotten first)
+  using Joints = Eigen::Matrix<Scalar, NJ, 1>;
+  using Key = Eigen::Matrix<Scalar, NK, 1>;
+  using References = std::array<PoseReference<Scalar>, 2>;
+
+  /// n joints, a key of nk entries (allocates).
+  void resize(int n, int nk) {
+    last_.setZero(n);
+    for (Hold& h : holds_) {
+      h.q.setZero(n);
+      h.key.setZero(nk);
+    }
+    clear();
+  }
+  /// Forget everything (a reset of the solver).
+  void clear() {
+    have_last_ = false;
+    count_ = 0;
+    head_ = 0;
+  }
+
+  /// After a period that started at q with these inputs. `tracked`: the period tracked them (max
+  /// eps within recovery.stall_error, no joint held at a position limit); `still`: they held
+  /// still through it.
+  void record(const Joints& q, const References& refs, const Key& key, bool tracked, bool still) {
+    if (!tracked) return;
+    last_ = q;
+    have_last_ = true;
+    if (!still) return;
+    int slot = find(refs, key);
+    if (slot < 0) {
+      head_ = count_ == 0 ? 0 : (head_ + 1) % kHolds;
+      count_ = std::min(count_ + 1, kHolds);
+      slot = head_;
+      for (int k = 0; k < 2; ++k) {
+        holds_[std::size_t(slot)].position[std::size_t(k)] = refs[std::size_t(k)].position;
+        holds_[std::size_t(slot)].rotation[std::size_t(k)] = refs[std::size_t(k)].rotation;
+      }
+      holds_[std::size_t(slot)].key = key;
+    }
+    holds_[std::size_t(slot)].q = q;
+  }
+
+  /// Whether a configuration that tracked these inputs while they held still is remembered: the
+  /// references are reachable, so an error that stays above stall_error there is a trap even
+  /// with no joint held at a limit (a singular arm).
+  bool tracked(const References& refs, const Key& key) const { return find(refs, key) >= 0; }
+
+  /// The retreat's target for these inputs: the configuration that tracked them while they held
+  /// still, else the last one that tracked any, else `fallback` (the posture target).
+  const Joints& target(const References& refs, const Key& key, const Joints& fallback) const {
+    const int slot = find(refs, key);
+    if (slot >= 0) return holds_[std::size_t(slot)].q;
+    return have_last_ ? last_ : fallback;
+  }
+
+ private:
+  struct Hold {
+    Joints q;
+    std::array<Eigen::Matrix<Scalar, 3, 1>, 2> position;
+    std::array<Eigen::Matrix<Scalar, 3, 3>, 2> rotation;
+    Key key;
+  };
+  // The hold with these inputs to kSame (m, rotation-matrix entries, the key's units), or -1.
+  int find(const References& refs, const Key& key) const {
+    const Scalar tol = kSame;
+    for (int i = 0; i < count_; ++i) {
+      const Hold& h = holds_[std::size_t(i)];
+      bool same = true;
+      for (Eigen::Index j = 0; j < key.size(); ++j)
+        same = same && !(std::abs(key[j] - h.key[j]) > tol);
+      for (std::size_t k = 0; k < 2; ++k) {
+        same = same && !((refs[k].position - h.position[k]).cwiseAbs().maxCoeff() > tol) &&
+               !((refs[k].rotation - h.rotation[k]).cwiseAbs().maxCoeff() > tol);
+      }
+      if (same) return i;
+    }
+    return -1;
+  }
+  // The same hold: inputs equal to 1e-6 (m, rotation-matrix entries, rad or m of the torso), far
+  // above the rounding of a held reference and far below any motion between holds.
+  static constexpr double kSame = 1e-6;
+
+  std::array<Hold, kHolds> holds_;
+  Joints last_;
+  bool have_last_ = false;
+  int count_ = 0, head_ = 0;
 };
 
 }  // namespace eacik
