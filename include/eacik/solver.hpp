@@ -572,23 +572,9 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(const Joint
   e.terms.gain = k;
   e.terms.diagnose = diagnose;
   e.terms.na = na_;
-  saturation_report_ = SaturationReport<Scalar>{};
-  if (params_.limits.saturate_in_solve) {
-    limits_.rate_box(theta, h, lo_, hi_);
-    saturation_report_ = saturation_.solve(lo_, hi_, e, rate);
-  } else {
-    e.solve(nullptr, nullptr, rate);
-  }
-  if (!detail::all_finite(rate)) {
-    rate.setZero();
-    flags.numerical_failure = true;
-  }
+  saturation_report_ = solve_within_limits(params_.limits.saturate_in_solve, limits_, saturation_,
+                                           theta, h, e, lo_, hi_, rate, flags);
   flags.damped = flags.damped || law_report_.damped;
-  flags.position_limited = flags.position_limited || saturation_report_.position;
-  flags.velocity_limited = flags.velocity_limited || saturation_report_.speed;
-  flags.task_scaled = flags.task_scaled || saturation_report_.scale < Scalar(1);
-  // The paper's limits after the solve; after the limit-aware solve, only a guard.
-  limits_.clamp_rate(theta, h, rate, flags);
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -662,26 +648,16 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::integrate(const I
     solve(theta_, dt / Scalar(m), gain_adaptive_, in, true, rate_, first);
   }
   const Scalar k = m == params_.integration.substeps ? gain_fixed_ : gain_adaptive_;
-  d.flags.velocity_limited = first.velocity_limited;
-  d.flags.position_limited = first.position_limited;
-  d.flags.task_scaled = first.task_scaled;
-  d.flags.damped = first.damped;
-  d.flags.numerical_failure = first.numerical_failure;
-  d.min_eigenvalue = law_report_.min_eigenvalue;
-  d.damping = law_report_.damping;
-  d.saturated = saturation_report_.saturated;
-  d.task_scale = saturation_report_.scale;
-  d.substeps = m;
+  report_first_evaluation(first, law_report_.min_eigenvalue, law_report_.damping,
+                          saturation_report_, m, d);
   // Integration over the period's sub-steps; later evaluations add their flags.
   const Scalar h = dt / Scalar(m);
-  auto f = [&](const JointVector& theta, Scalar tau, JointVector& rate) {
-    evaluate(theta, tau, h, k, in, rate, d.flags);
-  };
-  for (int s = 0; s < m; ++s) {
-    const Scalar tau = Scalar(s) * h;
-    if (s > 0) f(theta_, tau, rate_);
-    integrator_.advance(theta_, tau, h, rate_, f, limits_, d.flags);
-  }
+  integrate_substeps(
+      integrator_, theta_, rate_, h, m,
+      [&](const JointVector& theta, Scalar tau, JointVector& rate) {
+        evaluate(theta, tau, h, k, in, rate, d.flags);
+      },
+      limits_, d.flags);
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,

@@ -278,4 +278,36 @@ class ConfiguredIntegrator {
   PeceStep<NJ, Scalar> pece_;
 };
 
+/// The period's first evaluation into its diagnostics `d`: its flags (the integration's later
+/// evaluations add theirs), the law's smallest eigenvalue [-] and damping mu^2 [-], the
+/// limit-aware solve's report, and the m sub-steps chosen.
+template <typename Scalar>
+void report_first_evaluation(const StepFlags& first, Scalar min_eigenvalue, Scalar damping,
+                             const SaturationReport<Scalar>& saturation, int m,
+                             StepDiagnostics<Scalar>& d) {
+  d.flags.velocity_limited = first.velocity_limited;
+  d.flags.position_limited = first.position_limited;
+  d.flags.task_scaled = first.task_scaled;
+  d.flags.damped = first.damped;
+  d.flags.numerical_failure = first.numerical_failure;
+  d.min_eigenvalue = min_eigenvalue;
+  d.damping = damping;
+  d.saturated = saturation.saturated;
+  d.task_scale = saturation.scale;
+  d.substeps = m;
+}
+
+/// The period's integration from theta over m sub-steps of h [s]: `rate` holds the rate at theta
+/// for the first, f(theta, tau, rate) evaluates it for the others (tau [s] into the period) and
+/// within a multistep or PECE step; the evaluations' flags go to `flags`.
+template <typename Integrator, typename Vector, typename Scalar, typename Evaluate, typename Limits>
+void integrate_substeps(Integrator& integrator, Vector& theta, Vector& rate, Scalar h, int m,
+                        Evaluate&& f, const Limits& limits, StepFlags& flags) {
+  for (int s = 0; s < m; ++s) {
+    const Scalar tau = Scalar(s) * h;
+    if (s > 0) f(theta, tau, rate);
+    integrator.advance(theta, tau, h, rate, f, limits, flags);
+  }
+}
+
 }  // namespace eacik

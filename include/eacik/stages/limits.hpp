@@ -356,4 +356,34 @@ class SaturatedSolve {
   JointVector free_, fixed_, best_free_, best_fixed_, task_, speed_;
 };
 
+/// Stage 4 for one evaluation at theta and a step of h [s]: the limit-aware solve of `eval`
+/// inside the rate box of `limits` (the law alone, eval.solve(nullptr, nullptr, rate), where
+/// `in_solve` is false: the paper's configuration), a non-finite rate replaced by zero
+/// (numerical_failure), the limits' flags, and the rate clamped to the limits (the paper's
+/// limits after the solve; after the limit-aware solve, only a guard). lo, hi: workspace.
+template <int NJ, typename Scalar, typename Eval>
+SaturationReport<Scalar> solve_within_limits(bool in_solve, const JointLimits<NJ, Scalar>& limits,
+                                             SaturatedSolve<NJ, Scalar>& saturation,
+                                             const Eigen::Matrix<Scalar, NJ, 1>& theta, Scalar h,
+                                             Eval& eval, Eigen::Matrix<Scalar, NJ, 1>& lo,
+                                             Eigen::Matrix<Scalar, NJ, 1>& hi,
+                                             Eigen::Matrix<Scalar, NJ, 1>& rate, StepFlags& flags) {
+  SaturationReport<Scalar> report;
+  if (in_solve) {
+    limits.rate_box(theta, h, lo, hi);
+    report = saturation.solve(lo, hi, eval, rate);
+  } else {
+    eval.solve(nullptr, nullptr, rate);
+  }
+  if (!detail::all_finite(rate)) {
+    rate.setZero();
+    flags.numerical_failure = true;
+  }
+  flags.position_limited = flags.position_limited || report.position;
+  flags.velocity_limited = flags.velocity_limited || report.speed;
+  flags.task_scaled = flags.task_scaled || report.scale < Scalar(1);
+  limits.clamp_rate(theta, h, rate, flags);
+  return report;
+}
+
 }  // namespace eacik
