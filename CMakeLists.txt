@@ -58,7 +58,8 @@ if(EACIK_SANITIZE)
 endif()
 target_link_libraries(eacik_warnings INTERFACE eacik_sanitizers)
 
-# The library: URDF loading, topology and model, and the precompiled solver instantiations that
+# The library: URDF loading, topology and model, the dense decompositions of the sizes the solvers
+# use (eacik/decompositions.hpp), and the precompiled solver instantiations that
 # include/eacik/instances.hpp declares (src/instances/), installed with it so that a user's file
 # that includes the headers does not instantiate the pipeline again.
 file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/instances/*.cpp)
@@ -68,6 +69,7 @@ if(EACIK_SANITIZE)
   list(FILTER EACIK_INSTANCE_SOURCES EXCLUDE REGEX "/(eac_euler_dynamic|znn_dynamic|eac_float_[a-z]+)\\.cpp$")
 endif()
 add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp src/xml_check.cpp
+                  src/decompositions_eigen.cpp src/decompositions_ldlt.cpp
                   ${EACIK_INSTANCE_SOURCES})
 add_library(eacik::eacik ALIAS eacik)
 target_compile_features(eacik PUBLIC cxx_std_17)

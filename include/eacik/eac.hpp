@@ -2,18 +2,11 @@
 // paper's equation number. See docs/method.md §1-3 for the restored equations.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#ifdef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp: declared only, for the laws' workspaces
-namespace Eigen {
-template <typename MatrixType>
-class SelfAdjointEigenSolver;
-}  // namespace Eigen
-#else
-#include <Eigen/Eigenvalues>
-#endif
 
 #include <cmath>
+
+#include "eacik/decompositions.hpp"
 
 namespace eacik {
 
@@ -188,7 +181,9 @@ Eigen::Matrix<Scalar, 3, 1> solve_symmetric3(const Eigen::Matrix<Scalar, 3, 3>& 
       }
     }
   }
-  return A.ldlt().solve(r);
+  Eigen::LDLT<Eigen::Matrix<Scalar, 3, 3>> f;
+  ldlt_factor<Scalar, 3>(A, f);
+  return ldlt_solved<Scalar, 3, 1>(f, r);
 }
 
 /// Cholesky factor A = L L^T of a small symmetric N x N matrix (lower triangle of A read), with

@@ -2,7 +2,6 @@
 // position limits, for a start configuration (not real-time).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <string>
 #include <type_traits>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/eac.hpp"
 #include "eacik/errors.hpp"
 #include "eacik/kinematics.hpp"
@@ -67,7 +67,9 @@ void limited_newton_step(const Eigen::MatrixBase<J>& J1,
     Matrix6 A = Jw * Jw.transpose();
     A.diagonal().array() += damping2;
     const Eigen::Matrix<Scalar, 6, 1> r = E - J1 * held;
-    dq = held + Jw.transpose() * A.ldlt().solve(r);
+    Eigen::LDLT<Matrix6> f;
+    ldlt_factor<Scalar, 6>(A, f);
+    dq = held + Jw.transpose() * ldlt_solved<Scalar, 6, 1>(f, r);
     Eigen::Index worst = -1;
     Scalar excess = 0;
     for (Eigen::Index i = 0; i < n; ++i) {

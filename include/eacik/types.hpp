@@ -136,6 +136,14 @@ struct PoseReference {
   }
 };
 
+/// Whether a and b hold the same pose: positions [m] and rotation-matrix entries [-] within tol
+/// (the velocities not compared).
+template <typename Scalar>
+bool same_pose(const PoseReference<Scalar>& a, const PoseReference<Scalar>& b, Scalar tol) {
+  return !((a.position - b.position).cwiseAbs().maxCoeff() > tol) &&
+         !((a.rotation - b.rotation).cwiseAbs().maxCoeff() > tol);
+}
+
 /// The InputFault of reference k's field, in the order position, rotation, linear velocity,
 /// angular velocity.
 inline InputFault reference_fault(int k, int field) {

@@ -5,9 +5,7 @@
 // columns, ZNN and DLS solve the stacked 12 rows (docs/method.md §12, docs/solver.md).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/eac.hpp"
 #include "eacik/kinematics.hpp"
 #include "eacik/orientation.hpp"
@@ -250,9 +249,9 @@ UpperBodyIk<NB, NA, Orientation, Scalar>::UpperBodyIk(const Model& model,
   Nw_.setZero(3, n_);
   B_.setZero(n_, 3);
   T_.setZero();
-  inverse_.compute(Matrix12::Identity());
-  solve_.compute(Matrix12::Identity());
-  eig_.compute(Matrix12::Identity(), Eigen::EigenvaluesOnly);
+  ldlt_factor<Scalar, 12>(Matrix12::Identity(), inverse_);
+  ldlt_factor<Scalar, 12>(Matrix12::Identity(), solve_);
+  symmetric_eigen<Scalar, 12>(Matrix12::Identity(), Eigen::EigenvaluesOnly, eig_);
   task_.position_weight = Scalar(params_.task.position_weight);
   task_.orientation_weight = Scalar(params_.task.orientation_weight);
   task_.gamma = Scalar(params_.task.gamma);
@@ -441,7 +440,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::secondary(const JointVector& thet
     // Into the null space of the stacked task: z - Sw^T (Sw Sw^T + l^2 I)^-1 Sw z.
     Vector12 r;
     r.noalias() = Sw * z_;
-    r = inverse_.solve(r);
+    ldlt_solve<Scalar, 12, 1>(inverse_, r, r);
     z_.noalias() -= Sw.transpose() * r;
     u_ += z_;
   }
@@ -449,7 +448,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::secondary(const JointVector& thet
     // Sw+ (a - S fixed): the reference motion, less what the held joints make.
     Vector12 r = a_;
     if (fixed) r.noalias() -= S_ * *fixed;
-    r = inverse_.solve(r);
+    ldlt_solve<Scalar, 12, 1>(inverse_, r, r);
     u_.noalias() += Sw.transpose() * r;
   }
 }
@@ -478,7 +477,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::law(const JointVector& theta, con
     Matrix12 G;
     G.noalias() = Sw.lazyProduct(Sw.transpose());
     G.diagonal().array() += l * l;
-    inverse_.compute(G);
+    ldlt_factor<Scalar, 12>(G, inverse_);
     factored_ = true;
   } else {
     factored_ = false;
@@ -514,12 +513,12 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::law(const JointVector& theta, con
       // B = P N^T, P = Sw+ M^-1 Sw+^T with Sw+ = Sw^T (Sw Sw^T + l^2 I)^-1: the hands move along
       // M^-1 N_E^T C^T x, as with the torso given (per-arm P there).
       T_.noalias() = Sw.lazyProduct(Nw->transpose());
-      T_ = inverse_.solve(T_);
+      ldlt_solve<Scalar, 12, 3>(inverse_, T_, T_);
       for (int h = 0; h < 2; ++h) {
         T_.template middleRows<3>(6 * h) /= mp;
         T_.template middleRows<3>(6 * h + 3) /= ma;
       }
-      T_ = inverse_.solve(T_);
+      ldlt_solve<Scalar, 12, 3>(inverse_, T_, T_);
       B_.noalias() = Sw.transpose().lazyProduct(T_);
       A_.noalias() = N_.lazyProduct(B_);
       A_ = (Scalar(0.5) * (A_ + A_.transpose())).eval();
@@ -553,7 +552,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::law(const JointVector& theta, con
     if (d.mode == DampingMode::Constant) {
       mu2 = Scalar(d.damping * d.damping);
     } else {
-      eig_.compute(A, Eigen::EigenvaluesOnly);
+      symmetric_eigen<Scalar, 12>(A, Eigen::EigenvaluesOnly, eig_);
       const Scalar smin = std::max(eig_.eigenvalues()[0], Scalar(0));
       report.min_eigenvalue = smin;
       mu2 = adaptive_damping<Scalar>(std::sqrt(smin), Scalar(d.singular_threshold),
@@ -568,12 +567,12 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::law(const JointVector& theta, con
     law_solve_ = &inverse_;  // the same matrix as the secondary stage's: factored once
   } else {
     A.diagonal().array() += mu2;
-    solve_.compute(A);
+    ldlt_factor<Scalar, 12>(A, solve_);
     law_solve_ = &solve_;
   }
   Vector12 r = rhs_;
   r.noalias() -= S_ * u_;
-  r = law_solve_->solve(r);
+  ldlt_solve<Scalar, 12, 1>(*law_solve_, r, r);
   rate = u_;
   rate.noalias() += Sw.transpose() * r;
 }
@@ -584,7 +583,7 @@ void UpperBodyIk<NB, NA, Orientation, Scalar>::task_part(JointVector& task) cons
     const Vector3 x = solve_symmetric3<Scalar>(A_, task_rate_);
     task.noalias() = B_ * x;
   } else {
-    const Vector12 r = law_solve_->solve(rhs_);
+    const Vector12 r = ldlt_solved<Scalar, 12, 1>(*law_solve_, rhs_);
     task.noalias() = free_stack_->transpose() * r;
   }
 }

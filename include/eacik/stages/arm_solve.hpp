@@ -3,11 +3,11 @@
 // 12-row stacked system of the paper's baselines.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <algorithm>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/stages/law.hpp"
 
 namespace eacik {
@@ -29,7 +29,7 @@ class ArmLeastSquares {
   ArmLeastSquares(int n, bool block_diagonal) : block_(block_diagonal) {
     if (!block_) {
       S_.setZero(12, n);
-      ldlt_.compute(Matrix12::Identity());
+      ldlt_factor<Scalar, 12>(Matrix12::Identity(), ldlt_);
     }
   }
 
@@ -53,7 +53,9 @@ class ArmLeastSquares {
         mu2 = std::max(mu2, m2);
         Vector6 rk = rhs.template segment<6>(6 * k);
         rk.noalias() -= *t.jacobian[k] * t.arm(u, k);
-        t.arm(rate, k).noalias() += Jw.transpose() * A.ldlt().solve(rk);
+        Eigen::LDLT<Matrix6> f;
+        ldlt_factor<Scalar, 6>(A, f);
+        t.arm(rate, k).noalias() += Jw.transpose() * ldlt_solved<Scalar, 6, 1>(f, rk);
       }
     } else {
       S_.setZero();
@@ -65,9 +67,9 @@ class ArmLeastSquares {
       A.diagonal().array() += mu2;
       Vector12 r = rhs;
       r.noalias() -= S_ * u;
-      ldlt_.compute(A);
+      ldlt_factor<Scalar, 12>(A, ldlt_);
       rate = u;
-      rate.noalias() += S_.transpose() * ldlt_.solve(r);
+      rate.noalias() += S_.transpose() * ldlt_solved<Scalar, 12, 1>(ldlt_, r);
     }
     return mu2;
   }
@@ -76,11 +78,13 @@ class ArmLeastSquares {
   void task_part(const Terms& t, JointVector& task) const {
     if (last_block_) {
       for (int k = 0; k < 2; ++k) {
+        Eigen::LDLT<Matrix6> f;
+        ldlt_factor<Scalar, 6>(arm_[k], f);
         t.arm(task, k).noalias() = t.free_jacobian[k]->transpose() *
-                                   arm_[k].ldlt().solve(Vector6(rhs_.template segment<6>(6 * k)));
+                                   ldlt_solved<Scalar, 6, 1>(f, rhs_.template segment<6>(6 * k));
       }
     } else {
-      task.noalias() = S_.transpose() * ldlt_.solve(rhs_);
+      task.noalias() = S_.transpose() * ldlt_solved<Scalar, 12, 1>(ldlt_, rhs_);
     }
   }
 

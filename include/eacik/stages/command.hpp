@@ -75,9 +75,7 @@ bool references_still(const std::array<PoseReference<Scalar>, 2>& reference,
     const PoseReference<Scalar>& r = reference[k];
     const PoseReference<Scalar>& l = last[k];
     held = held && !(r.linear_velocity.cwiseAbs().maxCoeff() > tol) &&
-           !(r.angular_velocity.cwiseAbs().maxCoeff() > tol) &&
-           !((r.position - l.position).cwiseAbs().maxCoeff() > tol) &&
-           !((r.rotation - l.rotation).cwiseAbs().maxCoeff() > tol);
+           !(r.angular_velocity.cwiseAbs().maxCoeff() > tol) && same_pose(r, l, tol);
   }
   last = reference;
   return held;

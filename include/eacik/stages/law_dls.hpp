@@ -3,14 +3,12 @@
 #pragma once
 
 #include <Eigen/Core>
-#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
-#include <Eigen/Eigenvalues>
-#endif
 
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/eac.hpp"
 #include "eacik/errors.hpp"
 #include "eacik/stages/arm_solve.hpp"
@@ -58,7 +56,8 @@ struct DlsLaw {
     Impl(const Params& params, int na1, int na2)
         : ArmLaw<NA, Scalar>(na1 + na2, params.dls.block_diagonal), p_(params.dls) {
       p_.template validate<Scalar>();
-      eig_.compute(Eigen::Matrix<Scalar, 12, 12>::Identity(), Eigen::EigenvaluesOnly);
+      symmetric_eigen<Scalar, 12>(Eigen::Matrix<Scalar, 12, 12>::Identity(), Eigen::EigenvaluesOnly,
+                                  eig_);
     }
 
     /// J1k thd_k = a_k + k E_k per arm, thd = u + its damped least-squares correction.
@@ -74,10 +73,11 @@ struct DlsLaw {
         using std::sqrt;
         Scalar smin;
         if constexpr (std::decay_t<decltype(A)>::RowsAtCompileTime == 12) {
-          eig_.compute(A, Eigen::EigenvaluesOnly);
+          symmetric_eigen<Scalar, 12>(A, Eigen::EigenvaluesOnly, eig_);
           smin = max(eig_.eigenvalues()[0], Scalar(0));
         } else {
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 6, 6>> es(A, Eigen::EigenvaluesOnly);
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 6, 6>> es;
+          symmetric_eigen<Scalar, 6>(A, Eigen::EigenvaluesOnly, es);
           smin = max(es.eigenvalues()[0], Scalar(0));
         }
         r.min_eigenvalue = arm <= 0 ? smin : std::min(r.min_eigenvalue, smin);

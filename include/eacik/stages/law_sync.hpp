@@ -6,15 +6,12 @@
 // frame tasks of weighted-QP IK), a soft priority.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#ifndef EACIK_DYNAMIC_ONLY  // see eacik/dynamic.hpp
-#include <Eigen/Eigenvalues>
-#endif
 
 #include <algorithm>
 #include <cmath>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/eac.hpp"
 #include "eacik/errors.hpp"
 #include "eacik/orientation.hpp"
@@ -84,9 +81,9 @@ struct SyncLaw {
       Jm_.setZero(6, n);
       Jn_.setZero(6, n);
       if (p_.mode == SyncMode::Weighted) Q_.setZero(12, n);
-      es6_.compute(Matrix6::Identity());
-      es12_.compute(Matrix12::Identity(), Eigen::EigenvaluesOnly);
-      ldlt_.compute(Matrix12::Identity());
+      symmetric_eigen<Scalar, 6>(Matrix6::Identity(), Eigen::ComputeEigenvectors, es6_);
+      symmetric_eigen<Scalar, 12>(Matrix12::Identity(), Eigen::EigenvaluesOnly, es12_);
+      ldlt_factor<Scalar, 12>(Matrix12::Identity(), ldlt_);
     }
     bool needs_inverses() const { return false; }  ///< no per-arm inverse of its own
 
@@ -176,7 +173,7 @@ struct SyncLaw {
     /// mean task's (strict), both tasks' (weighted).
     void task_part(const Terms& /*t*/, JointVector& task) const {
       if (p_.mode == SyncMode::Weighted) {
-        task.noalias() = Q_.transpose() * ldlt_.solve(q_rate_);
+        task.noalias() = Q_.transpose() * ldlt_solved<Scalar, 12, 1>(ldlt_, q_rate_);
       } else {
         task.noalias() = Jn_.transpose() * (Gm_ * mean_rate_);
       }
@@ -205,7 +202,7 @@ struct SyncLaw {
     // direction keeps its exact inverse, so the null space of a task that keeps its rank stays
     // exact, and a direction lost to held joints (d_i = 0) gets no motion.
     void damped_inverse(const Matrix6& A, Matrix6& G, Scalar& mu2, Scalar& smallest) {
-      es6_.compute(A);
+      symmetric_eigen<Scalar, 6>(A, Eigen::ComputeEigenvectors, es6_);
       const Scalar sigma_0 = Scalar(p_.singular_threshold), mu = Scalar(p_.max_damping);
       Vector6 g;
       mu2 = 0;
@@ -236,15 +233,15 @@ struct SyncLaw {
       rhs.template tail<6>() -= cr * rel_done;
       Matrix12 A;
       A.noalias() = Q_ * Q_.transpose();
-      es12_.compute(A, Eigen::EigenvaluesOnly);
+      symmetric_eigen<Scalar, 12>(A, Eigen::EigenvaluesOnly, es12_);
       using std::max;
       const Scalar smallest = max(es12_.eigenvalues()[0], Scalar(0));
       const Scalar mu2 = adaptive_damping<Scalar>(sqrt(smallest), Scalar(p_.singular_threshold),
                                                   Scalar(p_.max_damping));
       A.diagonal().array() += mu2;
-      ldlt_.compute(A);
+      ldlt_factor<Scalar, 12>(A, ldlt_);
       rate = u;
-      rate.noalias() += Q_.transpose() * ldlt_.solve(rhs);
+      rate.noalias() += Q_.transpose() * ldlt_solved<Scalar, 12, 1>(ldlt_, rhs);
       r.min_eigenvalue = smallest;
       r.damping = mu2;
       r.damped = mu2 > Scalar(0);

@@ -175,10 +175,7 @@ class RetreatTargets {
       head_ = count_ == 0 ? 0 : (head_ + 1) % kHolds;
       count_ = std::min(count_ + 1, kHolds);
       slot = head_;
-      for (int k = 0; k < 2; ++k) {
-        holds_[std::size_t(slot)].position[std::size_t(k)] = refs[std::size_t(k)].position;
-        holds_[std::size_t(slot)].rotation[std::size_t(k)] = refs[std::size_t(k)].rotation;
-      }
+      holds_[std::size_t(slot)].refs = refs;
       holds_[std::size_t(slot)].key = key;
     }
     holds_[std::size_t(slot)].q = q;
@@ -200,8 +197,7 @@ class RetreatTargets {
  private:
   struct Hold {
     Joints q;
-    std::array<Eigen::Matrix<Scalar, 3, 1>, 2> position;
-    std::array<Eigen::Matrix<Scalar, 3, 3>, 2> rotation;
+    References refs;  // the poses held (their velocities zero)
     Key key;
   };
   // The hold with these inputs to kSame (m, rotation-matrix entries, the key's units), or -1.
@@ -212,10 +208,7 @@ class RetreatTargets {
       bool same = true;
       for (Eigen::Index j = 0; j < key.size(); ++j)
         same = same && !(std::abs(key[j] - h.key[j]) > tol);
-      for (std::size_t k = 0; k < 2; ++k) {
-        same = same && !((refs[k].position - h.position[k]).cwiseAbs().maxCoeff() > tol) &&
-               !((refs[k].rotation - h.rotation[k]).cwiseAbs().maxCoeff() > tol);
-      }
+      for (std::size_t k = 0; k < 2; ++k) same = same && same_pose(refs[k], h.refs[k], tol);
       if (same) return i;
     }
     return -1;

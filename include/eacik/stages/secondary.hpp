@@ -3,13 +3,13 @@
 // factors the per-arm damped inverses, which it hands on to the law as a value.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <array>
 #include <cmath>
 #include <vector>
 
+#include "eacik/decompositions.hpp"
 #include "eacik/eac.hpp"
 #include "eacik/errors.hpp"
 #include "eacik/orientation.hpp"
@@ -54,7 +54,9 @@ struct ArmInverses {
       inverse[k].setIdentity();
       cholesky_solve_in_place<6, Scalar>(L, inv_diag, inverse[k]);
     } else {
-      inverse[k] = Eigen::LDLT<Matrix6>(A).solve(Matrix6::Identity());
+      Eigen::LDLT<Matrix6> f;
+      ldlt_factor<Scalar, 6>(A, f);
+      ldlt_solve<Scalar, 6, 6>(f, Matrix6::Identity(), inverse[k]);
     }
   }
 
