@@ -2,6 +2,21 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl QUIET)
 include(GoogleTest)
 
+# The headers every test file includes (test_util.hpp: GoogleTest, Eigen, the library), compiled
+# once into a precompiled header that the test programs share: parsing them took about 5 s of each
+# test file's compile. Not in the sanitizer build, where test_no_alloc defines a macro of its own
+# and clang accepts a precompiled header only with the same macros.
+if(NOT EACIK_SANITIZE)
+  add_library(eacik_test_pch OBJECT pch.cpp)
+  target_link_libraries(eacik_test_pch PRIVATE eacik_instances eacik_warnings GTest::gtest)
+  target_include_directories(eacik_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(eacik_test_pch PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
+                                                    EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_precompile_headers(eacik_test_pch PRIVATE test_util.hpp)
+  # The allocation counter replaces operator new: it includes nothing of the library.
+  set_source_files_properties(count_new.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
+
 # One executable per file, linked with the library and its precompiled solver instances. COST
 # (seconds, about) makes ctest start the file's tests first: the long ones then run beside the
 # many short ones instead of after them.
@@ -12,6 +27,9 @@ function(eacik_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EACIK_MODEL_DIR="${EACIK_MODEL_DIR}"
                                            EACIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET eacik_test_pch)
+    target_precompile_headers(${name} REUSE_FROM eacik_test_pch)
+  endif()
   if(ARG_COST)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
   else()
