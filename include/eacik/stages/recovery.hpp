@@ -197,7 +197,7 @@ class RetreatTargets {
  private:
   struct Hold {
     Joints q;
-    References refs;  // the poses held (their velocities zero)
+    References refs;  // the poses held still
     Key key;
   };
   // The hold with these inputs to kSame (m, rotation-matrix entries, the key's units), or -1.
