@@ -9,6 +9,8 @@ endif()
 # The library sources are compiled into the fuzzer with the sanitizers, instead of linking the
 # uninstrumented `eacik` target. urdfdom, TinyXML and console_bridge stay uninstrumented.
 file(GLOB EACIK_FUZZ_LIBRARY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# The dense decompositions serve the solvers only, which the harness does not build.
+list(FILTER EACIK_FUZZ_LIBRARY_SOURCES EXCLUDE REGEX "/decompositions_[a-z]+\\.cpp$")
 set(EACIK_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
 add_executable(fuzz_urdf fuzz_urdf.cpp ${EACIK_FUZZ_LIBRARY_SOURCES})
