@@ -1,6 +1,6 @@
 // The pieces of EAC-IK one by one: softmax (eq. 10), C (eq. 17), normalized gradients (eq. 18),
 // the reduced pair N, W (eq. 23), the control law (eq. 24), the command shaper (eq. 31-36), and
-// parameter validation.
+// parameter validation; the precompiled decompositions (decompositions.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -611,6 +611,59 @@ TEST(Params, FloatSolversRefuseValuesFloatCannotHold) {
   p.task.gamma = 100;
   p.eac.singular_threshold = 1e-50;  // positive in double, 0 in float
   EXPECT_THROW(p.validate_all<float>(), eacik::ParameterError);
+}
+
+// The precompiled eigen-decomposition: ascending eigenvalues that rebuild the matrix with their
+// eigenvectors, and the same eigenvalues without the eigenvectors.
+TEST(Decompositions, SymmetricEigenRebuildsTheMatrix) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, 12, 12> g;
+    for (Eigen::Index i = 0; i < g.size(); ++i) g(i) = u(rng);
+    const Eigen::Matrix<double, 12, 12> a = g * g.transpose();  // semi-definite, as the laws' are
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> es, values;
+    eacik::symmetric_eigen<double, 12>(a, Eigen::ComputeEigenvectors, es);
+    eacik::symmetric_eigen<double, 12>(a, Eigen::EigenvaluesOnly, values);
+    ASSERT_EQ(es.info(), Eigen::Success);
+    const Eigen::Matrix<double, 12, 12> rebuilt =
+        es.eigenvectors() * es.eigenvalues().asDiagonal() * es.eigenvectors().transpose();
+    EXPECT_MAT_NEAR(rebuilt, a, 1e-12 * a.norm());
+    EXPECT_MAT_NEAR(values.eigenvalues(), es.eigenvalues(), 1e-12 * a.norm());
+    for (int i = 1; i < 12; ++i) EXPECT_LE(es.eigenvalues()[i - 1], es.eigenvalues()[i]);
+  }
+}
+
+// The precompiled LDL^T: a solve that writes over its right-hand side gives the same bits as one
+// into another vector, and solves the system; in float too, with a matrix right-hand side.
+TEST(Decompositions, LdltSolvesInPlaceAsOutOfPlace) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, 12, 12> g;
+    Eigen::Matrix<double, 12, 1> b;
+    for (Eigen::Index i = 0; i < g.size(); ++i) g(i) = u(rng);
+    for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = u(rng);
+    const Eigen::Matrix<double, 12, 12> a =
+        g * g.transpose() + 1e-3 * Eigen::Matrix<double, 12, 12>::Identity();
+    Eigen::LDLT<Eigen::Matrix<double, 12, 12>> f;
+    eacik::ldlt_factor<double, 12>(a, f);
+    const Eigen::Matrix<double, 12, 1> x = eacik::ldlt_solved<double, 12, 1>(f, b);
+    Eigen::Matrix<double, 12, 1> y = b;
+    eacik::ldlt_solve<double, 12, 1>(f, y, y);
+    EXPECT_TRUE((x.array() == y.array()).all());
+    EXPECT_MAT_NEAR(a * x, b, 1e-9);
+
+    Eigen::Matrix<float, 6, 6> gf;
+    for (Eigen::Index i = 0; i < gf.size(); ++i) gf(i) = float(u(rng));
+    const Eigen::Matrix<float, 6, 6> af =
+        gf * gf.transpose() + 0.1f * Eigen::Matrix<float, 6, 6>::Identity();
+    Eigen::LDLT<Eigen::Matrix<float, 6, 6>> ff;
+    eacik::ldlt_factor<float, 6>(af, ff);
+    Eigen::Matrix<float, 6, 6> inverse;
+    eacik::ldlt_solve<float, 6, 6>(ff, Eigen::Matrix<float, 6, 6>::Identity(), inverse);
+    EXPECT_MAT_NEAR(af * inverse, (Eigen::Matrix<float, 6, 6>::Identity()), 1e-3);
+  }
 }
 
 }  // namespace
