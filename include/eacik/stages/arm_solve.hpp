@@ -27,6 +27,7 @@ class ArmLeastSquares {
 
   /// Both arms' joints n, solved per arm (block_diagonal) or stacked.
   ArmLeastSquares(int n, bool block_diagonal) : block_(block_diagonal) {
+    for (Eigen::LDLT<Matrix6>& f : arm_) ldlt_factor<Scalar, 6>(Matrix6::Identity(), f);
     if (!block_) {
       S_.setZero(12, n);
       ldlt_factor<Scalar, 12>(Matrix12::Identity(), ldlt_);
@@ -46,16 +47,15 @@ class ArmLeastSquares {
       rate = u;
       for (int k = 0; k < 2; ++k) {
         const auto& Jw = *t.free_jacobian[k];
-        Matrix6& A = arm_[k];
+        Matrix6 A;
         A.noalias() = Jw * Jw.transpose();
         const Scalar m2 = damping(A, k);
         A.diagonal().array() += m2;
         mu2 = std::max(mu2, m2);
         Vector6 rk = rhs.template segment<6>(6 * k);
         rk.noalias() -= *t.jacobian[k] * t.arm(u, k);
-        Eigen::LDLT<Matrix6> f;
-        ldlt_factor<Scalar, 6>(A, f);
-        t.arm(rate, k).noalias() += Jw.transpose() * ldlt_solved<Scalar, 6, 1>(f, rk);
+        ldlt_factor<Scalar, 6>(A, arm_[k]);
+        t.arm(rate, k).noalias() += Jw.transpose() * ldlt_solved<Scalar, 6, 1>(arm_[k], rk);
       }
     } else {
       S_.setZero();
@@ -78,10 +78,9 @@ class ArmLeastSquares {
   void task_part(const Terms& t, JointVector& task) const {
     if (last_block_) {
       for (int k = 0; k < 2; ++k) {
-        Eigen::LDLT<Matrix6> f;
-        ldlt_factor<Scalar, 6>(arm_[k], f);
-        t.arm(task, k).noalias() = t.free_jacobian[k]->transpose() *
-                                   ldlt_solved<Scalar, 6, 1>(f, rhs_.template segment<6>(6 * k));
+        t.arm(task, k).noalias() =
+            t.free_jacobian[k]->transpose() *
+            ldlt_solved<Scalar, 6, 1>(arm_[k], rhs_.template segment<6>(6 * k));
       }
     } else {
       task.noalias() = S_.transpose() * ldlt_solved<Scalar, 12, 1>(ldlt_, rhs_);
@@ -90,8 +89,8 @@ class ArmLeastSquares {
 
  private:
   bool block_;
-  bool last_block_ = false;  // the last solve was per arm
-  std::array<Matrix6, 2> arm_{{Matrix6::Identity(), Matrix6::Identity()}};  // damped Jw Jw^T
+  bool last_block_ = false;                  // the last solve was per arm
+  std::array<Eigen::LDLT<Matrix6>, 2> arm_;  // the last solve's factors of damped Jw Jw^T
   Vector12 rhs_ = Vector12::Zero();
   // The 12-row stacked system (it is costly to hold: only where it is asked for).
   Eigen::Matrix<Scalar, 12, Terms::kJoints> S_;
