@@ -1,14 +1,17 @@
 // Throughput across many robots: N independent solvers stepped one period each per iteration, as a
 // simulator farm for learning runs them, on 1 and 2 threads (each thread steps its share of the N
 // solvers, built before the timed loop). items_per_second is periods per second over all threads;
-// bytes_per_solver (one thread only) is one solver's memory, its object and its heap blocks
-// (glibc's mallinfo2 over 64 copies). EAC-IK with the recommended parameters on the Section 4 path,
-// fixed (PaperEacIk) and run-time (DynamicEacIk) sizes.
+// bytes_per_solver (one thread only) is one more solver's memory, its object and its heap blocks
+// (glibc's mallinfo2 over 64 copies of one), bytes_shared the robot's description that a solver
+// built from the model allocates in its kinematics and its copies share. EAC-IK with the
+// recommended parameters on the Section 4 path, fixed (PaperEacIk) and run-time (DynamicEacIk)
+// sizes.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -27,6 +30,16 @@ double solver_bytes(const Solver& proto) {
   for (int i = 0; i < kCopies; ++i) copies.push_back(proto);
   const std::size_t after = mallinfo2().uordblks;
   return double(after - before) / kCopies;
+}
+
+// The robot's description that the kinematics of a solver built from the model allocates and its
+// copies share.
+template <typename Solver>
+double shared_bytes(const eacik_bench::Scenario& s) {
+  const std::size_t before = mallinfo2().uordblks;
+  const auto kinematics = std::make_unique<typename Solver::Kinematics>(s.model, s.topo);
+  const std::size_t after = mallinfo2().uordblks;
+  return double(after - before) - double(sizeof(typename Solver::Kinematics));
 }
 
 template <typename Solver>
@@ -50,6 +63,7 @@ void BM_Throughput(benchmark::State& state) {
     // mallinfo2 sees the main arena only, where a lone thread allocates.
     PathRunner<Solver> probe = proto;
     state.counters["bytes_per_solver"] = solver_bytes(probe.solver());
+    state.counters["bytes_shared"] = shared_bytes<Solver>(eacik_bench::paper_scenario());
   }
 }
 

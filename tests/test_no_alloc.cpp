@@ -5,6 +5,8 @@
 #include "eacik/upper_body.hpp"
 #include "no_alloc_check.hpp"
 
+#include <optional>
+
 // The solver code runs from the linked instances: the count must see allocations made there, or
 // the tests below could not see an Eigen allocation in the step. A run-time-size solver's
 // constructor sizes Eigen vectors with malloc, in the precompiled constructor.
@@ -89,4 +91,45 @@ TEST(NoAlloc, UpperBodyDynamic) {
         << "heap allocations in " << eacik_test::kNoAllocSteps << " steps, method " << int(m);
     EXPECT_TRUE(out.command_position.allFinite());
   }
+}
+
+// A farm of solvers of one robot is built by copying one: the copies share the robot's immutable
+// description (DualArmKinematics), so copying a fixed-size solver allocates nothing, and each
+// copy then runs on its own state.
+TEST(NoAlloc, FixedSizeSolverCopiesWithoutAllocating) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  eacik::PaperEacIk proto(robot.model, robot.topo);
+  const eacik::PaperEacIk::JointVector posture = eacik::paper::comfort_posture();
+  proto.reset(posture.head<8>(), posture.tail<8>());
+  auto in = proto.make_input();
+  auto out = proto.make_output();
+  auto out_copy = proto.make_output();
+
+  std::optional<eacik::PaperEacIk> copy;  // on the stack: only the copy's own blocks count
+  const long before = eacik_test::g_allocations.load();
+  copy.emplace(proto);
+  EXPECT_EQ(eacik_test::g_allocations.load() - before, 0) << "copying the solver allocated";
+  EXPECT_EQ(&copy->kinematics().topology(), &proto.kinematics().topology())
+      << "the copy holds its own kinematic description";
+
+  // The copy steps apart from the prototype: 200 periods of the copy leave the prototype where it
+  // was, and the prototype then takes the same 200 periods to the same bits.
+  Eigen::Vector3d qb, qbd;
+  const auto run = [&](eacik::PaperEacIk& ik, eacik::PaperEacIk::Output& o) {
+    for (int i = 0; i < 200; ++i) {
+      eacik::paper::torso(i * 1e-3, qb, qbd);
+      in.torso_position = qb;
+      in.torso_velocity = qbd;
+      for (int k = 0; k < 2; ++k) {
+        in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, i * 1e-3));
+      }
+      ik.step(in, o);
+    }
+  };
+  run(*copy, out_copy);
+  EXPECT_EQ(proto.position(), posture);
+  EXPECT_NE(copy->position(), posture);
+  run(proto, out);
+  EXPECT_EQ(out.command_position, out_copy.command_position);
+  EXPECT_EQ(proto.position(), copy->position());
 }

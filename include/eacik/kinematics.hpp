@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,9 @@ struct TipState {
 
 /// Kinematics of a torso with NB joints shared by two arms of NA joints each, on a Model and a
 /// DualArmTopology. Fixed sizes allocate nothing after construction; Eigen::Dynamic allows any
-/// robot (arms may then differ in length). Construction copies what it needs from the model.
+/// robot (arms may then differ in length). Construction copies what it needs from the model into
+/// an immutable description that copies share (a copy allocates nothing and costs a reference
+/// count); the object is const after construction, so copies may run on different threads.
 template <int NB, int NA, typename Scalar = double>
 class DualArmKinematics {
  public:
@@ -50,9 +53,9 @@ class DualArmKinematics {
   /// Throws ModelError when the topology's joint counts do not match NB / NA.
   DualArmKinematics(const Model& model, const DualArmTopology& topology);
 
-  int nb() const { return nb_; }                                 ///< torso joints
-  int na(int arm) const { return na_[arm]; }                     ///< joints of arm kLeft or kRight
-  const DualArmTopology& topology() const { return topology_; }  ///< the chains used
+  int nb() const { return nb_; }              ///< torso joints
+  int na(int arm) const { return na_[arm]; }  ///< joints of arm kLeft or kRight
+  const DualArmTopology& topology() const { return d_->topology; }  ///< the chains used
 
   /// A TipState sized for `arm` (allocates for Dynamic sizes: call before the control loop).
   Tip make_tip(int arm) const;
@@ -65,15 +68,17 @@ class DualArmKinematics {
   bool forward(const TorsoVector& qb, const ArmVector& q_left, const ArmVector& q_right, Tip& left,
                Tip& right) const;
 
-  const TorsoVector& torso_lower() const { return torso_lower_; }  ///< position limits [rad]/[m]
-  const TorsoVector& torso_upper() const { return torso_upper_; }  ///< position limits [rad]/[m]
-  const TorsoVector& torso_velocity_limit() const { return torso_vmax_; }        ///< [rad/s]/[m/s]
-  const ArmVector& arm_lower(int arm) const { return arm_lower_[arm]; }          ///< [rad]/[m]
-  const ArmVector& arm_upper(int arm) const { return arm_upper_[arm]; }          ///< [rad]/[m]
-  const ArmVector& arm_velocity_limit(int arm) const { return arm_vmax_[arm]; }  ///< [rad/s]/[m/s]
-  const std::vector<std::string>& torso_names() const { return torso_names_; }   ///< in order
+  const TorsoVector& torso_lower() const { return d_->torso_lower; }  ///< position limits [rad]/[m]
+  const TorsoVector& torso_upper() const { return d_->torso_upper; }  ///< position limits [rad]/[m]
+  const TorsoVector& torso_velocity_limit() const { return d_->torso_vmax; }  ///< [rad/s]/[m/s]
+  const ArmVector& arm_lower(int arm) const { return d_->arm_lower[arm]; }    ///< [rad]/[m]
+  const ArmVector& arm_upper(int arm) const { return d_->arm_upper[arm]; }    ///< [rad]/[m]
+  const ArmVector& arm_velocity_limit(int arm) const {
+    return d_->arm_vmax[arm];
+  }  ///< [rad/s]/[m/s]
+  const std::vector<std::string>& torso_names() const { return d_->torso_names; }  ///< in order
   const std::vector<std::string>& arm_names(int arm) const {
-    return arm_names_[arm];
+    return d_->arm_names[arm];
   }  ///< in order
 
  private:
@@ -113,19 +118,25 @@ class DualArmKinematics {
                          Vector3& origin);
   static Segment make_segment(const FrameTransform<double>& placement, const Joint& joint);
 
-  DualArmTopology topology_;
+  // The robot's description, built once and never changed: copies of the kinematics (and of a
+  // solver) share it, so that a farm of solvers of one robot holds it once.
+  struct Description {
+    DualArmTopology topology;
+    std::vector<Segment> torso;
+    std::array<std::vector<Segment>, 2> arm;
+    bool coupled = false;  // some segment is a mimic joint: run_coupled() with the drives below
+    std::vector<Drive> torso_drive;
+    std::array<std::vector<Drive>, 2> arm_drive;
+    std::array<Pose, 2> tip;  // last arm joint frame -> tool frame
+    TorsoVector torso_lower, torso_upper, torso_vmax;
+    std::array<ArmVector, 2> arm_lower, arm_upper, arm_vmax;
+    std::vector<std::string> torso_names;
+    std::array<std::vector<std::string>, 2> arm_names;
+  };
+
   int nb_ = 0;
   std::array<int, 2> na_{{0, 0}};
-  std::vector<Segment> torso_;
-  std::array<std::vector<Segment>, 2> arm_;
-  bool coupled_ = false;  // some segment is a mimic joint: run_coupled() with the drives below
-  std::vector<Drive> torso_drive_;
-  std::array<std::vector<Drive>, 2> arm_drive_;
-  std::array<Pose, 2> tip_;  // last arm joint frame -> tool frame
-  TorsoVector torso_lower_, torso_upper_, torso_vmax_;
-  std::array<ArmVector, 2> arm_lower_, arm_upper_, arm_vmax_;
-  std::vector<std::string> torso_names_;
-  std::array<std::vector<std::string>, 2> arm_names_;
+  std::shared_ptr<const Description> d_;
 };
 
 /// The paper's robot: 3 torso joints, two arms of 8.
@@ -164,8 +175,10 @@ typename DualArmKinematics<NB, NA, Scalar>::Segment DualArmKinematics<NB, NA, Sc
 
 template <int NB, int NA, typename Scalar>
 DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
-                                                     const DualArmTopology& topology)
-    : topology_(topology) {
+                                                     const DualArmTopology& topology) {
+  auto description = std::make_shared<Description>();
+  Description& d = *description;
+  d.topology = topology;
   nb_ = topology.nb();
   na_ = {topology.na(kLeft), topology.na(kRight)};
   if (NB != Eigen::Dynamic && nb_ != NB) {
@@ -210,7 +223,7 @@ DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
         for (const ChainMimic& m : topology.mimics) {
           if (m.joint != j) continue;
           drive = Drive{column(k, m.source), Scalar(m.multiplier), Scalar(m.offset)};
-          coupled_ = true;
+          d.coupled = true;
         }
       }
       if (drive.column < 0 || (torso && drive.column >= nb_)) {
@@ -228,39 +241,40 @@ DualArmKinematics<NB, NA, Scalar>::DualArmKinematics(const Model& model,
   model.joint_path(topology.base_link, topology.split_link, shared);
   // The first joint below the base is placed relative to the base's carrying joint frame.
   const FrameTransform<double> split_acc =
-      walk(shared, model.links()[base].placement.inverse(), torso_, torso_drive_, 0, true);
+      walk(shared, model.links()[base].placement.inverse(), d.torso, d.torso_drive, 0, true);
   for (int k = 0; k < 2; ++k) {
     std::vector<int> own;
     model.joint_path(topology.split_link, topology.tip_links[k], own);
-    const FrameTransform<double> tip_acc = walk(own, split_acc, arm_[k], arm_drive_[k], k, false);
+    const FrameTransform<double> tip_acc = walk(own, split_acc, d.arm[k], d.arm_drive[k], k, false);
     const FrameTransform<double> tip =
         tip_acc * model.links()[model.find_link(topology.tip_links[k])].placement;
-    tip_[k] = Pose{tip.rotation.cast<Scalar>(), tip.translation.cast<Scalar>()};
+    d.tip[k] = Pose{tip.rotation.cast<Scalar>(), tip.translation.cast<Scalar>()};
   }
 
-  torso_lower_.resize(nb_);
-  torso_upper_.resize(nb_);
-  torso_vmax_.resize(nb_);
+  d.torso_lower.resize(nb_);
+  d.torso_upper.resize(nb_);
+  d.torso_vmax.resize(nb_);
   // Limits narrowed by those of the mimic joints that follow a joint.
   for (int i = 0; i < nb_; ++i) {
     const JointBounds b = topology.bounds(model, topology.torso[i]);
-    torso_lower_[i] = Scalar(b.lower);
-    torso_upper_[i] = Scalar(b.upper);
-    torso_vmax_[i] = Scalar(b.velocity);
-    torso_names_.push_back(model.joints()[topology.torso[i]].name);
+    d.torso_lower[i] = Scalar(b.lower);
+    d.torso_upper[i] = Scalar(b.upper);
+    d.torso_vmax[i] = Scalar(b.velocity);
+    d.torso_names.push_back(model.joints()[topology.torso[i]].name);
   }
   for (int k = 0; k < 2; ++k) {
-    arm_lower_[k].resize(na_[k]);
-    arm_upper_[k].resize(na_[k]);
-    arm_vmax_[k].resize(na_[k]);
+    d.arm_lower[k].resize(na_[k]);
+    d.arm_upper[k].resize(na_[k]);
+    d.arm_vmax[k].resize(na_[k]);
     for (int i = 0; i < na_[k]; ++i) {
       const JointBounds b = topology.bounds(model, topology.arms[k][i]);
-      arm_lower_[k][i] = Scalar(b.lower);
-      arm_upper_[k][i] = Scalar(b.upper);
-      arm_vmax_[k][i] = Scalar(b.velocity);
-      arm_names_[k].push_back(model.joints()[topology.arms[k][i]].name);
+      d.arm_lower[k][i] = Scalar(b.lower);
+      d.arm_upper[k][i] = Scalar(b.upper);
+      d.arm_vmax[k][i] = Scalar(b.velocity);
+      d.arm_names[k].push_back(model.joints()[topology.arms[k][i]].name);
     }
   }
+  d_ = std::move(description);
 }
 
 template <int NB, int NA, typename Scalar>
@@ -317,7 +331,8 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
       (left.jacobian.cols() != nb_ + na_[0] || right.jacobian.cols() != nb_ + na_[1])) {
     return false;
   }
-  if (coupled_) {
+  const Description& d = *d_;
+  if (d.coupled) {
     run_coupled<kWithJacobian>(qb, q_left, q_right, left, right);
     return true;
   }
@@ -338,7 +353,7 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
   };
   for (int i = 0; i < nb_; ++i) {
     const int t = trig(0, qb.data(), nb_, i);
-    const Vector3 axis = advance(torso_[i], qb[i], cs[0][t], sn[0][t], torso_end, origin);
+    const Vector3 axis = advance(d.torso[i], qb[i], cs[0][t], sn[0][t], torso_end, origin);
     if (kWithJacobian) {
       left.jacobian.template block<3, 1>(3, i) = axis;
       left.jacobian.template block<3, 1>(0, i) = origin;
@@ -353,7 +368,7 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
     for (int k = 0; k < 2; ++k) {
       if (i >= na_[k]) continue;
       const int t = trig(k, q[k]->data(), na_[k], i);
-      const Vector3 axis = advance(arm_[k][i], (*q[k])[i], cs[k][t], sn[k][t], pose[k], origin);
+      const Vector3 axis = advance(d.arm[k][i], (*q[k])[i], cs[k][t], sn[k][t], pose[k], origin);
       if (kWithJacobian) {
         out[k]->jacobian.template block<3, 1>(3, nb_ + i) = axis;
         out[k]->jacobian.template block<3, 1>(0, nb_ + i) = origin;
@@ -361,8 +376,8 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
     }
   }
   for (int k = 0; k < 2; ++k) {
-    out[k]->position.noalias() = pose[k].p + pose[k].R * tip_[k].p;
-    out[k]->rotation.noalias() = pose[k].R * tip_[k].R;
+    out[k]->position.noalias() = pose[k].p + pose[k].R * d.tip[k].p;
+    out[k]->rotation.noalias() = pose[k].R * d.tip[k].R;
   }
   if (kWithJacobian) {
     // Second pass: turn raw (axis, origin) columns into geometric columns. Torso columns of arm 1
@@ -371,8 +386,8 @@ bool DualArmKinematics<NB, NA, Scalar>::run(const TorsoVector& qb, const ArmVect
       auto& J = out[k]->jacobian;
       const Vector3 tip_p = out[k]->position;
       const auto is_slide = [&](int col) {
-        return col < nb_ ? torso_[col].motion == Motion::Slide
-                         : arm_[k][col - nb_].motion == Motion::Slide;
+        return col < nb_ ? d.torso[col].motion == Motion::Slide
+                         : d.arm[k][col - nb_].motion == Motion::Slide;
       };
       for (int c = 0; c < nb_ + na_[k]; ++c) {
         const Vector3 axis = J.template block<3, 1>(3, c);
@@ -398,6 +413,7 @@ void DualArmKinematics<NB, NA, Scalar>::run_coupled(const TorsoVector& qb, const
   // revolute segment of axis a through o gives a and a x o, a slide of axis a gives 0 and -a.
   // The linear rows hold the second sum until the tip p is known, then become A x p - M: the
   // geometric column a x (p - o), or a for a slide, summed with the same multipliers.
+  const Description& desc = *d_;
   constexpr int kTrig = 16;
   Scalar qs[kTrig], sn[kTrig], cs[kTrig];
   Vector3 origin;
@@ -432,15 +448,16 @@ void DualArmKinematics<NB, NA, Scalar>::run_coupled(const TorsoVector& qb, const
     right.jacobian.setZero();
   }
   Pose torso_end{Matrix3::Identity(), Vector3::Zero()};
-  walk(torso_, torso_drive_, q_left, torso_end, left);  // torso drives use torso columns only
+  walk(desc.torso, desc.torso_drive, q_left, torso_end,
+       left);  // torso drives use torso columns only
   if constexpr (kWithJacobian) right.jacobian.leftCols(nb_) = left.jacobian.leftCols(nb_);
   std::array<Tip*, 2> out{&left, &right};
   const std::array<const ArmVector*, 2> q{&q_left, &q_right};
   for (int k = 0; k < 2; ++k) {
     Pose pose = torso_end;
-    walk(arm_[k], arm_drive_[k], *q[k], pose, *out[k]);
-    out[k]->position.noalias() = pose.p + pose.R * tip_[k].p;
-    out[k]->rotation.noalias() = pose.R * tip_[k].R;
+    walk(desc.arm[k], desc.arm_drive[k], *q[k], pose, *out[k]);
+    out[k]->position.noalias() = pose.p + pose.R * desc.tip[k].p;
+    out[k]->rotation.noalias() = pose.R * desc.tip[k].R;
     if constexpr (kWithJacobian) {
       auto& J = out[k]->jacobian;
       const Vector3 tip_p = out[k]->position;

@@ -193,7 +193,7 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // The free joints (1) of each arm's inverse in inverses_, valid since the last prepare().
   JointVector factored_free_;
   std::array<bool, 2> factored_{{false, false}};
-  HandPoses<NA, Scalar> poses_;  // filled for a law that reads them
+  HandPosesFor<Law, NA, Scalar> poses_;  // filled for a law that reads them (else empty)
   LawReport<Scalar> law_report_;
   SaturationReport<Scalar> saturation_report_;
   TorsoVector qb_;
@@ -354,8 +354,10 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
     J_[a] = tip_[a].jacobian;
     J1_[a].setZero(6, na_[a]);
     Jw_[a].setZero(6, na_[a]);
-    poses_.geometric[a].setZero(6, na_[a]);
-    poses_.free[a].setZero(6, na_[a]);
+    if constexpr (reads_poses<Law>::value) {
+      poses_.geometric[a].setZero(6, na_[a]);
+      poses_.free[a].setZero(6, na_[a]);
+    }
     a_[a].setZero();
   }
   task_.position_weight = Scalar(params_.task.position_weight);
@@ -568,7 +570,7 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(const Joint
   e.terms.free_jacobian = e.terms.jacobian;
   e.terms.motion = &a_;
   e.terms.inverses = &inverses_;
-  e.terms.poses = &poses_;
+  if constexpr (reads_poses<Law>::value) e.terms.poses = &poses_;
   e.terms.gain = k;
   e.terms.diagnose = diagnose;
   e.terms.na = na_;

@@ -137,9 +137,10 @@ struct PoseReference {
 };
 
 /// Whether a and b hold the same pose: positions [m] and rotation-matrix entries [-] within tol
-/// (the velocities not compared).
-template <typename Scalar>
-bool same_pose(const PoseReference<Scalar>& a, const PoseReference<Scalar>& b, Scalar tol) {
+/// (any velocities not compared). A and B: PoseReference or anything with `position` and
+/// `rotation` of the same scalar.
+template <typename A, typename B, typename Scalar>
+bool same_pose(const A& a, const B& b, Scalar tol) {
   return !((a.position - b.position).cwiseAbs().maxCoeff() > tol) &&
          !((a.rotation - b.rotation).cwiseAbs().maxCoeff() > tol);
 }

@@ -39,6 +39,11 @@ struct reads_poses : std::false_type {};
 template <typename L>
 struct reads_poses<L, std::void_t<decltype(L::kPoses)>> : std::bool_constant<L::kPoses> {};
 
+/// What a solver keeps for law L's HandPoses: the poses where L reads them, nothing otherwise.
+struct NoHandPoses {};
+template <typename L, int NA, typename Scalar>
+using HandPosesFor = std::conditional_t<reads_poses<L>::value, HandPoses<NA, Scalar>, NoHandPoses>;
+
 /// Whether the limit-aware solve holds a joint outside its box at every task scale first, for law
 /// L (L::kHoldStuckFirst; SaturatedSolve).
 template <typename L, typename = void>

@@ -175,7 +175,9 @@ class RetreatTargets {
       head_ = count_ == 0 ? 0 : (head_ + 1) % kHolds;
       count_ = std::min(count_ + 1, kHolds);
       slot = head_;
-      holds_[std::size_t(slot)].refs = refs;
+      for (std::size_t k = 0; k < 2; ++k) {
+        holds_[std::size_t(slot)].refs[k] = Pose{refs[k].position, refs[k].rotation};
+      }
       holds_[std::size_t(slot)].key = key;
     }
     holds_[std::size_t(slot)].q = q;
@@ -195,9 +197,14 @@ class RetreatTargets {
   }
 
  private:
+  // A reference's pose without its velocities, which a hold does not compare.
+  struct Pose {
+    Eigen::Matrix<Scalar, 3, 1> position;  // [m]
+    Eigen::Matrix<Scalar, 3, 3> rotation;
+  };
   struct Hold {
     Joints q;
-    References refs;  // the poses held still
+    std::array<Pose, 2> refs;  // the poses held still
     Key key;
   };
   // The hold with these inputs to kSame (m, rotation-matrix entries, the key's units), or -1.

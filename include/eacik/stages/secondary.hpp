@@ -102,13 +102,12 @@ class SecondaryStage {
   /// Limits of both arms (left first) [rad] or [m]; `continuous` lists the continuous joints.
   SecondaryStage(const SecondaryParams& params, int na1, int na2, const JointVector& lower,
                  const JointVector& upper, std::vector<int> continuous)
-      : params_(params),
-        na_{na1, na2},
-        lower_(lower),
-        upper_(upper),
-        continuous_(std::move(continuous)) {
+      : params_(params), na_{na1, na2}, lower_(lower), upper_(upper) {
     default_posture(lower, upper, posture_, posture_weight_);
     z_.setZero(na1 + na2);
+    continuous_.setZero(na1 + na2);
+    for (int i : continuous) continuous_[i] = Scalar(1);
+    any_continuous_ = !continuous.empty();
   }
 
   /// True when u needs the per-arm inverses (feedforward or an objective this period).
@@ -181,7 +180,10 @@ class SecondaryStage {
   /// of a limit trap, recovery.hpp) [rad] or [m].
   void offset(const JointVector& theta, const JointVector& target, JointVector& v) const {
     v = target - theta;
-    for (int i : continuous_) v[i] = wrap_angle(v[i]);
+    if (!any_continuous_) return;
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (continuous_[i] != Scalar(0)) v[i] = wrap_angle(v[i]);
+    }
   }
 
   /// Arm k's part of a joint vector (compile-time sized when NA is).
@@ -198,7 +200,10 @@ class SecondaryStage {
   SecondaryParams params_;
   std::array<int, 2> na_{{0, 0}};
   JointVector lower_, upper_, posture_, posture_weight_, z_;
-  std::vector<int> continuous_;
+  // 1 for a continuous joint, 0 otherwise (in the object, so that a copy of a fixed-size solver
+  // allocates nothing).
+  JointVector continuous_;
+  bool any_continuous_ = false;
 };
 
 }  // namespace eacik
