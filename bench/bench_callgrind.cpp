@@ -3,9 +3,12 @@
 // loop, so that instructions / N is the cost of one period.
 //   bench_callgrind eac_paper|eac_paper_euler|eac_paper_euler_exact|eac_recommended|znn|znn_fair|
 //                   znn_fair_posture|znn_recommended|dls|kinematics [N]
+// and on the scaling benchmarks' generated chains (arms of NA joints, run-time sizes):
+//   bench_callgrind chain_{eac,znn,dls}_{paper,recommended} N NA
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "bench_common.hpp"
 
@@ -22,8 +25,9 @@
 namespace {
 
 template <typename Solver>
-int run_solver(const eacik::SolverParams& params, long n) {
-  eacik_bench::PathRunner<Solver> run(eacik_bench::paper_scenario(), params);
+int run_solver(const eacik::SolverParams& params, long n,
+               const eacik_bench::Scenario& scenario = eacik_bench::paper_scenario()) {
+  eacik_bench::PathRunner<Solver> run(scenario, params);
   int bad = 0;
   EACIK_BENCH_TOGGLE();
   for (long i = 0; i < n; ++i) {
@@ -51,6 +55,22 @@ int run_kinematics(long n) {
   return sum == 12345.0 ? 1 : 0;
 }
 
+// A chain_<method>_<params> mode on chain_scenario(na), or 2 for an unknown one.
+int run_chain(const char* mode, long n, int na) {
+  const eacik_bench::Scenario& s = eacik_bench::chain_scenario(na);
+  constexpr int D = Eigen::Dynamic;
+  for (const bool paper : {true, false}) {
+    const eacik::SolverParams p =
+        paper ? eacik::SolverParams::paper() : eacik::SolverParams::recommended();
+    const std::string suffix = paper ? "_paper" : "_recommended";
+    if (mode == "chain_eac" + suffix) return run_solver<eacik::DynamicEacIk>(p, n, s);
+    if (mode == "chain_znn" + suffix) return run_solver<eacik::ZnnIk<D, D>>(p, n, s);
+    if (mode == "chain_dls" + suffix) return run_solver<eacik::DlsIk<D, D>>(p, n, s);
+  }
+  std::fprintf(stderr, "unknown mode %s\n", mode);
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,6 +83,15 @@ int main(int argc, char** argv) {
   }
   const long n = argc > 2 ? std::atol(argv[2]) : 2000;
   const char* mode = argv[1];
+  if (std::strncmp(mode, "chain_", 6) == 0) {
+    const int na = argc > 3 ? std::atoi(argv[3]) : 0;
+    if (na < 1) {
+      std::fprintf(stderr, "%s: give the arm length NA (joints per arm)\n", mode);
+      return 2;
+    }
+    eacik_bench::chain_scenario(na);  // set-up outside the measured loop
+    return run_chain(mode, n, na);
+  }
   eacik_bench::paper_scenario();  // set-up outside the measured loop
   if (std::strcmp(mode, "eac_paper") == 0) {
     return run_solver<eacik::PaperEacIk>(eacik::SolverParams::paper(), n);

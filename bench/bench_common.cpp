@@ -102,26 +102,34 @@ const Scenario& chain_scenario(int na) {
     s->start[na + i] = -s->start[i];
   }
   s->posture = s->start;
+  // References: the tool poses and twists of a joint trajectory around the start posture, each
+  // joint swinging by 0.1 rad (period 4 s, phases spread along the arm), with the torso moving as
+  // the paper's. Every chain, the 4-joint one too, can track them exactly and far inside its
+  // limits, so that the cost of a period is that of free tracking at every arm length.
   const eacik::DynamicKinematics kin(s->model, s->topo);
   auto l = kin.make_tip(0), r = kin.make_tip(1);
-  PathSample p0;
-  torso_at(0.0, p0);
-  kin.forward(Eigen::VectorXd(p0.torso_position), s->start.head(na), s->start.tail(na), l, r);
-  const std::array<const eacik::TipState<Eigen::Dynamic>*, 2> tips{&l, &r};
-  const double radius = 0.03, w = 2 * M_PI / 4.0;
-  const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e2 = Eigen::Vector3d::UnitZ();
+  const std::array<eacik::TipState<Eigen::Dynamic>*, 2> tips{&l, &r};
+  const double amplitude = 0.1, w = 2 * M_PI / 4.0;
+  Eigen::VectorXd q(2 * na), qd(2 * na), rates(3 + na);
   s->path.resize(kPathSteps);
   for (int i = 0; i < kPathSteps; ++i) {
     const double t = i * kDt;
     torso_at(t, s->path[i]);
+    for (int j = 0; j < 2 * na; ++j) {
+      const double phase = 0.7 * j;
+      q[j] = s->start[j] + amplitude * std::sin(w * t + phase);
+      qd[j] = amplitude * w * std::cos(w * t + phase);
+    }
+    const PathSample& p = s->path[i];
+    kin.compute(Eigen::VectorXd(p.torso_position), q.head(na), q.tail(na), l, r);
     for (int k = 0; k < 2; ++k) {
-      // Circle through the start pose, orientation held.
-      const Eigen::Vector3d centre = tips[k]->position - radius * e1;
+      rates << p.torso_velocity, qd.segment(k * na, na);
+      const Eigen::Matrix<double, 6, 1> twist = tips[k]->jacobian * rates;
       auto& ref = s->path[i].reference[k];
-      ref.position = centre + radius * (std::cos(w * t) * e1 + std::sin(w * t) * e2);
-      ref.linear_velocity = radius * w * (-std::sin(w * t) * e1 + std::cos(w * t) * e2);
+      ref.position = tips[k]->position;
       ref.rotation = tips[k]->rotation;
-      ref.angular_velocity.setZero();
+      ref.linear_velocity = twist.head<3>();
+      ref.angular_velocity = twist.tail<3>();
     }
   }
   slot = std::move(s);

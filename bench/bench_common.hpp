@@ -64,8 +64,9 @@ inline eacik::SolverParams znn_fair_posture_params() {
 }
 
 /// A generated robot: 3-joint torso (z, y, x), two serial arms of `na` joints with alternating
-/// axes (z, x, y, ...) and 0.1-0.15 m links, following a 3 cm circle (period 4 s) around the tool
-/// pose of a bent start posture, with the Section 4 torso motion.
+/// axes (z, x, y, ...) and 0.1-0.15 m links, following the tool poses of a joint trajectory that
+/// swings each joint by 0.1 rad (period 4 s) around a bent start posture, with the Section 4
+/// torso motion: trackable exactly at every arm length.
 const Scenario& chain_scenario(int na);
 
 /// The URDF text of chain_scenario(na).

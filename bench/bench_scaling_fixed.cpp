@@ -2,7 +2,8 @@
 // compiles this file once per (solver, size), each in its own object, so that the
 // instantiations compile in parallel (bench/CMakeLists.txt).
 //   EACIK_SCALING_SOLVER: EacIk, ZnnIk or DlsIk;  EACIK_SCALING_NAME: its benchmark name
-//   (BM_Scaling<NAME>/fixed/<NA>);  EACIK_SCALING_NA: joints per arm.
+//   (BM_Scaling<NAME>/fixed/<NA>, paper parameters; BM_Scaling<NAME>Recommended/fixed/<NA>);
+//   EACIK_SCALING_NA: joints per arm.
 #include "bench_scaling.hpp"
 
 #include <string>
@@ -13,11 +14,20 @@
 
 namespace {
 
+using Solver = eacik::EACIK_SCALING_SOLVER<3, EACIK_SCALING_NA>;
+using eacik_bench::ScalingParams;
+
+template <ScalingParams kParams>
 void BM_ScalingFixed(benchmark::State& s) {
-  eacik_bench::scaling_step<eacik::EACIK_SCALING_SOLVER<3, EACIK_SCALING_NA>>(s, EACIK_SCALING_NA);
+  eacik_bench::scaling_step<Solver>(s, EACIK_SCALING_NA, kParams);
 }
-BENCHMARK(BM_ScalingFixed)
+// Both parameter sets from one instantiation: BM_Scaling<NAME>/fixed/<NA> (paper) and
+// BM_Scaling<NAME>Recommended/fixed/<NA>.
+BENCHMARK_TEMPLATE(BM_ScalingFixed, ScalingParams::Paper)
     ->Name(std::string("BM_Scaling") + EACIK_SCALING_NAME + "/fixed/" +
+           std::to_string(EACIK_SCALING_NA));
+BENCHMARK_TEMPLATE(BM_ScalingFixed, ScalingParams::Recommended)
+    ->Name(std::string("BM_Scaling") + EACIK_SCALING_NAME + "Recommended/fixed/" +
            std::to_string(EACIK_SCALING_NA));
 
 }  // namespace

@@ -154,7 +154,8 @@ def main():
             scaling.setdefault((m.group(1), m.group(2)), {})[int(m.group(3))] = e["real"]
     if scaling:
         sizes = sorted({n for v in scaling.values() for n in v})
-        out += ["", "## Scaling (one step, paper parameters; arms of na joints, 3-joint torso)", "",
+        out += ["", "## Scaling (one step; arms of na joints, 3-joint torso; a series named"
+                " ...Recommended has the recommended parameters, the others the paper's)", "",
                 "| series | " + " | ".join(f"na={n}" for n in sizes) + " |",
                 "|---|" + "---:|" * len(sizes)]
         for (method, kind), v in sorted(scaling.items()):
@@ -171,21 +172,30 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        # Left the paper's parameters (ABM PECE, stacked baselines), right the recommended ones
+        # (Euler, per-arm baselines, the same secondary objectives for every method).
+        fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.2), sharey=True)
         styles = {"dynamic": "-o", "fixed": "--s"}
-        labels = {"EacIk": "EAC-IK", "Znn": "ZNN stacked", "Dls": "DLS stacked"}
+        panels = [("", "paper parameters (ABM PECE, stacked 12-row ZNN and DLS)",
+                   {"EacIk": "EAC-IK", "Znn": "ZNN stacked", "Dls": "DLS stacked"}),
+                  ("Recommended", "recommended parameters (Euler, per-arm ZNN and DLS)",
+                   {"EacIk": "EAC-IK", "Znn": "ZNN per arm", "Dls": "DLS per arm"})]
         colors = {"EacIk": "C0", "Znn": "C1", "Dls": "C2"}
-        for (method, kind), v in sorted(scaling.items()):
-            n = sorted(v)
-            ax.plot(n, [v[k] / 1e3 for k in n], styles[kind], color=colors.get(method),
-                    label=f"{labels.get(method, method)}, {kind} size")
-        ax.set_xlabel("joints per arm (na), 3-joint torso")
-        ax.set_ylabel("median time per step [us]")
-        ax.set_xticks(sizes)
-        ax.set_ylim(bottom=0)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-        ax.set_title("One step() along a circle, paper parameters (ABM PECE)")
+        for ax, (suffix, title, labels) in zip(axes, panels):
+            for (series, kind), v in sorted(scaling.items()):
+                method = series[:-len(suffix)] if suffix else series
+                if (suffix and not series.endswith(suffix)) or method not in labels:
+                    continue
+                n = sorted(v)
+                ax.plot(n, [v[k] / 1e3 for k in n], styles[kind], color=colors[method],
+                        label=f"{labels[method]}, {kind} size")
+            ax.set_xlabel("joints per arm (na), 3-joint torso")
+            ax.set_xticks(sizes)
+            ax.set_ylim(bottom=0)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize="small")
+            ax.set_title(title, fontsize="medium")
+        axes[0].set_ylabel("median time per step [us]")
         fig.tight_layout()
         fig.savefig(a.plot, dpi=120)
     return 0
