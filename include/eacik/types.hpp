@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace eacik {
@@ -175,14 +176,23 @@ Scalar rotation_tolerance() {
 /// rotation that is not orthonormal with det > 0.
 template <typename Scalar>
 InputFault check_reference(const PoseReference<Scalar>& r, int k, Scalar limit) {
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   if (!bounded(r.position, limit)) return reference_fault(k, 0);
   if (!all_finite(r.rotation)) return reference_fault(k, 1);
-  const Matrix3 RtR = r.rotation.transpose() * r.rotation;
-  if ((RtR - Matrix3::Identity()).cwiseAbs().maxCoeff() > rotation_tolerance<Scalar>() ||
-      r.rotation.determinant() < Scalar(0)) {
-    return reference_fault(k, 1);
+  // R^T R = I entry by entry (its six distinct entries, the columns' dot products), and a right-
+  // handed frame. Written out: as a matrix product, whether it was inlined depended on the rest
+  // of the translation unit (some 160 instructions a reference when it was not).
+  const Scalar tol = rotation_tolerance<Scalar>();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) {
+      const Scalar d = r.rotation.col(i).dot(r.rotation.col(j)) - Scalar(i == j ? 1 : 0);
+      if (std::abs(d) > tol) return reference_fault(k, 1);
+    }
   }
+  const auto& R = r.rotation;
+  const Scalar det = R(0, 0) * (R(1, 1) * R(2, 2) - R(2, 1) * R(1, 2)) -
+                     R(0, 1) * (R(1, 0) * R(2, 2) - R(2, 0) * R(1, 2)) +
+                     R(0, 2) * (R(1, 0) * R(2, 1) - R(2, 0) * R(1, 1));
+  if (det < Scalar(0)) return reference_fault(k, 1);
   if (!bounded(r.linear_velocity, limit)) return reference_fault(k, 2);
   if (!bounded(r.angular_velocity, limit)) return reference_fault(k, 3);
   return InputFault::None;
