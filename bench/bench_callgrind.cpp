@@ -77,8 +77,9 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: %s eac_paper|eac_paper_euler|eac_paper_euler_exact|eac_recommended|znn|"
-                 "znn_fair|znn_fair_posture|znn_recommended|dls|kinematics [N]\n",
-                 argv[0]);
+                 "znn_fair|znn_fair_posture|znn_recommended|dls|kinematics [N]\n"
+                 "       %s chain_{eac,znn,dls}_{paper,recommended} N NA\n",
+                 argv[0], argv[0]);
     return 2;
   }
   const long n = argc > 2 ? std::atol(argv[2]) : 2000;

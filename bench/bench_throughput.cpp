@@ -2,8 +2,8 @@
 // simulator farm for learning runs them, on 1 and 2 threads (each thread steps its share of the N
 // solvers, built before the timed loop). items_per_second is periods per second over all threads;
 // bytes_per_solver (one thread only) is one more solver's memory, its object and its heap blocks
-// (glibc's mallinfo2 over 64 copies of one), bytes_shared the robot's description that a solver
-// built from the model allocates in its kinematics and its copies share. EAC-IK with the
+// (glibc's mallinfo2 over 64 copies of one), bytes_shared (over 64) the robot's description that a
+// solver built from the model allocates in its kinematics and its copies share. EAC-IK with the
 // recommended parameters on the Section 4 path, fixed (PaperEacIk) and run-time (DynamicEacIk)
 // sizes.
 #include <benchmark/benchmark.h>
@@ -11,7 +11,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -20,26 +19,39 @@ namespace {
 
 using eacik_bench::PathRunner;
 
+// Bytes in use: the heap's blocks and the ones mapped apart (glibc serves large blocks, such as
+// the vectors of copies below, with mmap, which uordblks leaves out).
+std::size_t bytes_in_use() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+// Measured over 64 objects, so that what glibc's per-thread caches hold back or keep (at most
+// seven blocks of a size) weighs little in the mean.
+constexpr int kCopies = 64;
+
 // One solver's bytes: the object and what it allocates, measured over copies of `proto`.
 template <typename Solver>
 double solver_bytes(const Solver& proto) {
-  constexpr int kCopies = 64;
-  const std::size_t before = mallinfo2().uordblks;
+  const std::size_t before = bytes_in_use();
   std::vector<Solver> copies;
   copies.reserve(kCopies);  // the vector's block holds the objects themselves
   for (int i = 0; i < kCopies; ++i) copies.push_back(proto);
-  const std::size_t after = mallinfo2().uordblks;
+  const std::size_t after = bytes_in_use();
   return double(after - before) / kCopies;
 }
 
 // The robot's description that the kinematics of a solver built from the model allocates and its
-// copies share.
+// copies share: kinematics built apart from the model, less their objects.
 template <typename Solver>
 double shared_bytes(const eacik_bench::Scenario& s) {
-  const std::size_t before = mallinfo2().uordblks;
-  const auto kinematics = std::make_unique<typename Solver::Kinematics>(s.model, s.topo);
-  const std::size_t after = mallinfo2().uordblks;
-  return double(after - before) - double(sizeof(typename Solver::Kinematics));
+  using Kinematics = typename Solver::Kinematics;
+  const std::size_t before = bytes_in_use();
+  std::vector<Kinematics> built;
+  built.reserve(kCopies);
+  for (int i = 0; i < kCopies; ++i) built.emplace_back(s.model, s.topo);
+  const std::size_t after = bytes_in_use();
+  return double(after - before) / kCopies - double(sizeof(Kinematics));
 }
 
 template <typename Solver>
@@ -62,8 +74,8 @@ void BM_Throughput(benchmark::State& state) {
   if (threads == 1) {
     // mallinfo2 sees the main arena only, where a lone thread allocates.
     PathRunner<Solver> probe = proto;
-    state.counters["bytes_per_solver"] = solver_bytes(probe.solver());
     state.counters["bytes_shared"] = shared_bytes<Solver>(eacik_bench::paper_scenario());
+    state.counters["bytes_per_solver"] = solver_bytes(probe.solver());
   }
 }
 

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "eacik/paper.hpp"
 #include "test_util.hpp"
@@ -25,6 +28,19 @@ struct PaperRobot {
     return robot;
   }
 };
+
+/// The paper's model with the left shoulder yaw (left arm joint 1) made continuous.
+inline eacik::Model continuous_shoulder_model() {
+  std::ifstream file(model_path(kPaperModel));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const std::string revolute = "<joint name=\"left_shoulder_yaw\" type=\"revolute\">";
+  EXPECT_NE(urdf.find(revolute), std::string::npos);
+  urdf.replace(urdf.find(revolute), revolute.size(),
+               "<joint name=\"left_shoulder_yaw\" type=\"continuous\">");
+  return eacik::load_urdf_string(urdf);
+}
 
 /// Mean errors of a run (at the IK state theta and at the shaped command theta_c).
 struct RunMetrics {

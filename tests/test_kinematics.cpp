@@ -149,6 +149,25 @@ TEST_F(PaperModel, FixedAndRunTimeSizesAgree) {
   }
 }
 
+// Copies share the robot's description (one description, the same results), and a moved-from
+// kinematics still computes: a move copies.
+TEST_F(PaperModel, CopiesShareTheDescriptionAndAMovedFromOneStillComputes) {
+  eacik::DynamicKinematics original(model, topo);
+  const eacik::DynamicKinematics copy = original;
+  EXPECT_EQ(&copy.topology(), &original.topology());
+  const eacik::DynamicKinematics moved = std::move(original);
+  EXPECT_EQ(&moved.topology(), &copy.topology());
+  const Eigen::VectorXd qb = Eigen::VectorXd::Constant(3, 0.1);
+  const Eigen::VectorXd q1 = Eigen::VectorXd::Constant(8, 0.2), q2 = -q1;
+  auto al = original.make_tip(0), ar = original.make_tip(1);  // NOLINT(bugprone-use-after-move)
+  auto ml = moved.make_tip(0), mr = moved.make_tip(1);
+  ASSERT_TRUE(original.compute(qb, q1, q2, al, ar));  // NOLINT(bugprone-use-after-move)
+  ASSERT_TRUE(moved.compute(qb, q1, q2, ml, mr));
+  EXPECT_EQ(al.jacobian, ml.jacobian);
+  EXPECT_EQ(ar.position, mr.position);
+  EXPECT_EQ(original.torso_names(), moved.torso_names());  // NOLINT(bugprone-use-after-move)
+}
+
 // The base need not be the URDF's root: with a `world` link above base_link (placed off the
 // origin and turned), poses and Jacobians are still those in base_link's frame, unchanged.
 TEST_F(PaperModel, BaseBelowTheRootGivesTheSameBaseFrame) {

@@ -5,6 +5,7 @@
 #include "eacik/upper_body.hpp"
 #include "no_alloc_check.hpp"
 
+#include <cmath>
 #include <optional>
 
 // The solver code runs from the linked instances: the count must see allocations made there, or
@@ -106,11 +107,25 @@ TEST(NoAlloc, FixedSizeSolverCopiesWithoutAllocating) {
   auto out_copy = proto.make_output();
 
   std::optional<eacik::PaperEacIk> copy;  // on the stack: only the copy's own blocks count
-  const long before = eacik_test::g_allocations.load();
+  long before = eacik_test::g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
   copy.emplace(proto);
+  Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(eacik_test::g_allocations.load() - before, 0) << "copying the solver allocated";
   EXPECT_EQ(&copy->kinematics().topology(), &proto.kinematics().topology())
       << "the copy holds its own kinematic description";
+  {
+    // The same with a continuous joint, which the secondary stage treats apart.
+    const eacik::Model model = eacik_test::continuous_shoulder_model();
+    const auto topo = eacik::make_dual_arm_topology(model, "base_link", "left_tool", "right_tool");
+    const eacik::PaperEacIk with_continuous(model, topo);
+    ASSERT_FALSE(std::isfinite(with_continuous.upper_limit()[1]));  // the joint is continuous
+    std::optional<eacik::PaperEacIk> copy2;
+    before = eacik_test::g_allocations.load();
+    copy2.emplace(with_continuous);
+    EXPECT_EQ(eacik_test::g_allocations.load() - before, 0)
+        << "copying a solver with a continuous joint allocated";
+  }
 
   // The copy steps apart from the prototype: 200 periods of the copy leave the prototype where it
   // was, and the prototype then takes the same 200 periods to the same bits.

@@ -644,18 +644,7 @@ TEST(SolverPosture, TargetsOutsideTheLimitsAreRefusedByName) {
 // The posture objective on a continuous joint pulls toward the nearest turn of its target: a
 // start four turns away tracks exactly as the start itself does, instead of being pulled back
 // through four turns in the null space.
-// The paper's model with the left shoulder yaw (left arm joint 1) made continuous.
-eacik::Model continuous_shoulder_model() {
-  std::ifstream file(eacik_test::model_path(eacik_test::kPaperModel));
-  std::stringstream text;
-  text << file.rdbuf();
-  std::string urdf = text.str();
-  const std::string revolute = "<joint name=\"left_shoulder_yaw\" type=\"revolute\">";
-  EXPECT_NE(urdf.find(revolute), std::string::npos);
-  urdf.replace(urdf.find(revolute), revolute.size(),
-               "<joint name=\"left_shoulder_yaw\" type=\"continuous\">");
-  return eacik::load_urdf_string(urdf);
-}
+using eacik_test::continuous_shoulder_model;
 
 // The Section 4 references at t = 0, held, and the static solution for them from the comfort
 // posture into q1, q2; false if it did not converge.

@@ -52,6 +52,15 @@ class DualArmKinematics {
 
   /// Throws ModelError when the topology's joint counts do not match NB / NA.
   DualArmKinematics(const Model& model, const DualArmTopology& topology);
+  DualArmKinematics(const DualArmKinematics&) = default;
+  DualArmKinematics& operator=(const DualArmKinematics&) = default;
+  /// A move copies (the description is shared, so that costs a reference count): a moved-from
+  /// kinematics stays usable.
+  DualArmKinematics(DualArmKinematics&& other) noexcept
+      : DualArmKinematics(static_cast<const DualArmKinematics&>(other)) {}
+  DualArmKinematics& operator=(DualArmKinematics&& other) noexcept {
+    return *this = static_cast<const DualArmKinematics&>(other);
+  }
 
   int nb() const { return nb_; }              ///< torso joints
   int na(int arm) const { return na_[arm]; }  ///< joints of arm kLeft or kRight
