@@ -3,6 +3,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
 #include "bench_common.hpp"
 
 namespace eacik_bench {
@@ -28,6 +32,24 @@ void scaling_step(benchmark::State& state, int na, ScalingParams which) {
     }
   }
   state.counters["na"] = na;
+}
+
+/// Registers BM_Scaling<method>/<kind>/<na> (the paper's parameters) and
+/// BM_Scaling<method>Recommended/<kind>/<na> for every arm length na in `lengths`; returns true,
+/// for a namespace-scope initializer.
+template <typename Solver>
+bool register_scaling(const std::string& method, const std::string& kind,
+                      const std::vector<int64_t>& lengths) {
+  for (const ScalingParams which : {ScalingParams::Paper, ScalingParams::Recommended}) {
+    const std::string suffix = which == ScalingParams::Recommended ? "Recommended" : "";
+    benchmark::RegisterBenchmark(("BM_Scaling" + method + suffix + "/" + kind).c_str(),
+                                 [which](benchmark::State& state) {
+                                   scaling_step<Solver>(state, static_cast<int>(state.range(0)),
+                                                        which);
+                                 })
+        ->ArgsProduct({lengths});
+  }
+  return true;
 }
 
 }  // namespace eacik_bench

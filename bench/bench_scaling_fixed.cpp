@@ -14,20 +14,10 @@
 
 namespace {
 
-using Solver = eacik::EACIK_SCALING_SOLVER<3, EACIK_SCALING_NA>;
-using eacik_bench::ScalingParams;
-
-template <ScalingParams kParams>
-void BM_ScalingFixed(benchmark::State& s) {
-  eacik_bench::scaling_step<Solver>(s, EACIK_SCALING_NA, kParams);
-}
 // Both parameter sets from one instantiation: BM_Scaling<NAME>/fixed/<NA> (paper) and
 // BM_Scaling<NAME>Recommended/fixed/<NA>.
-BENCHMARK_TEMPLATE(BM_ScalingFixed, ScalingParams::Paper)
-    ->Name(std::string("BM_Scaling") + EACIK_SCALING_NAME + "/fixed/" +
-           std::to_string(EACIK_SCALING_NA));
-BENCHMARK_TEMPLATE(BM_ScalingFixed, ScalingParams::Recommended)
-    ->Name(std::string("BM_Scaling") + EACIK_SCALING_NAME + "Recommended/fixed/" +
-           std::to_string(EACIK_SCALING_NA));
+[[maybe_unused]] const bool kRegistered =
+    eacik_bench::register_scaling<eacik::EACIK_SCALING_SOLVER<3, EACIK_SCALING_NA>>(
+        EACIK_SCALING_NAME, "fixed", {EACIK_SCALING_NA});
 
 }  // namespace
