@@ -66,7 +66,8 @@ file(GLOB EACIK_INSTANCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ins
 if(EACIK_SANITIZE)
   # The sanitizer build runs the memory-safety test set only (tests/CMakeLists.txt), which uses
   # none of these: a test that did would fail to link.
-  list(FILTER EACIK_INSTANCE_SOURCES EXCLUDE REGEX "/(eac_euler_dynamic|znn_dynamic|eac_float_[a-z]+)\\.cpp$")
+  list(FILTER EACIK_INSTANCE_SOURCES EXCLUDE
+       REGEX "/(eac_euler_dynamic|znn_dynamic|eac_float_[a-z]+|euler_[a-z]+|float_[a-z_]+)\\.cpp$")
 endif()
 add_library(eacik src/model.cpp src/urdf.cpp src/topology.cpp src/xml_check.cpp
                   src/decompositions_eigen.cpp src/decompositions_ldlt.cpp

@@ -3,8 +3,9 @@
 # compiles (g++ -O2, one translation unit, -c) a file that loads a model and builds a solver:
 #   dynamic      <eacik/dynamic.hpp>, a DynamicEacIk (precompiled in the installed library)
 #   precompiled  <eacik/eacik.hpp>, a DynamicEacIk (precompiled)
-#   float        <eacik/eacik.hpp>, a DynamicEacIk in float (precompiled)
-#   uncompiled   <eacik/eacik.hpp>, run-time-size ZNN with Euler ZYX (instantiated in the file)
+#   float        <eacik/float.hpp>, a DynamicEacIk in float (precompiled)
+#   uncompiled   <eacik/eacik.hpp>, ZNN of fixed sizes <2, 7>, not the shipped robot's (instantiated
+#                in the file)
 #   eigen        <Eigen/Core> alone and an empty main(): the floor of any file that uses Eigen
 # Each run compiles every variant once, in turn, so that the machine's load falls on all alike;
 # the summary gives each variant's median, min and max wall time and its peak memory.
@@ -28,13 +29,15 @@ cat > "$work/consumer.cpp" <<'CPP'
 #include <Eigen/Core>
 int main() {}
 #else
-#ifdef DYNAMIC_HEADER
+#if defined(DYNAMIC_HEADER)
 #include <eacik/dynamic.hpp>
+#elif defined(FLOAT_SOLVER)
+#include <eacik/float.hpp>
 #else
 #include <eacik/eacik.hpp>
 #endif
 #if defined(UNCOMPILED)
-using Solver = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
+using Solver = eacik::ZnnIk<2, 7>;
 #elif defined(FLOAT_SOLVER)
 using Solver = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::RotationVector, float>;
 #else

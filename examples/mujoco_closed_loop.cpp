@@ -45,10 +45,14 @@ constexpr double kBoundFactor = 2.0;   // bound = factor * (lag + sag), for pose
 constexpr int kRecordEvery = 10;       // periods between recorded samples
 
 // Znn and Dls with the paper's settings; ZnnRecommended: ZNN with SolverParams::recommended(),
-// the same integrator, posture objective and limit handling as EacRecommended.
-enum class Method { EacPaper, EacRecommended, Znn, Dls, ZnnRecommended };
+// the same integrator, posture objective and limit handling as EacRecommended; SyncStrict: the
+// relative pose first (SyncIk, strict), recommended, without the retreat out of limit traps (the
+// carrying configuration), for the held box only.
+enum class Method { EacPaper, EacRecommended, Znn, Dls, ZnnRecommended, SyncStrict };
 constexpr Method kMethods[] = {Method::EacPaper, Method::EacRecommended, Method::Znn, Method::Dls,
                                Method::ZnnRecommended};
+constexpr Method kHeldMethods[] = {Method::EacPaper, Method::EacRecommended, Method::Znn,
+                                   Method::Dls,      Method::ZnnRecommended, Method::SyncStrict};
 
 const char* name(Method m) {
   switch (m) {
@@ -62,13 +66,21 @@ const char* name(Method m) {
       return "dls";
     case Method::ZnnRecommended:
       return "znn_recommended";
+    case Method::SyncStrict:
+      return "sync_strict";
   }
   return "unknown";
 }
 
 /// Solver parameters of a method, as the reproduction programs use them (the paper's, except
-/// EAC-IK and ZNN recommended).
+/// EAC-IK, ZNN and the relative-first law recommended).
 eacik::SolverParams params_for(Method m) {
+  if (m == Method::SyncStrict) {
+    eacik::SolverParams p = eacik::SolverParams::recommended();
+    p.sync.mode = eacik::SyncMode::Strict;
+    p.recovery.enabled = false;
+    return p;
+  }
   return m == Method::EacRecommended || m == Method::ZnnRecommended
              ? eacik::SolverParams::recommended()
              : eacik::SolverParams::paper();
@@ -738,6 +750,8 @@ Result run(const Case& c, const Robot& robot, const Plant& plant, unsigned seed)
       return run_case<eacik::ZnnIk<3, 8, RotationVector>>(c, robot, plant, seed);
     case Method::Dls:
       return run_case<eacik::DlsIk<3, 8, RotationVector>>(c, robot, plant, seed);
+    case Method::SyncStrict:
+      return run_case<eacik::SyncIk<3, 8, RotationVector>>(c, robot, plant, seed);
   }
   throw std::logic_error("unknown method");
 }
@@ -920,9 +934,9 @@ int main(int argc, char** argv) {
       }
     }
     const Path& transport = kPaths[2];
-    for (Method m : kMethods) add(transport, m, true, INFINITY, true);
-    for (Method m : kMethods) add(transport, m, true, o.snr, true);
-    for (Method m : kMethods) add(transport, m, true, o.snr, false);
+    for (Method m : kHeldMethods) add(transport, m, true, INFINITY, true);
+    for (Method m : kHeldMethods) add(transport, m, true, o.snr, true);
+    for (Method m : kHeldMethods) add(transport, m, true, o.snr, false);
 
     std::printf("mujoco_closed_loop: %zu runs, servos at %g Hz, zeta %g, MuJoCo step %g ms\n",
                 cases.size(), kBandwidth, kDampingRatio, 1e3 * kPeriod / o.substeps);

@@ -15,10 +15,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 METHODS = ["eac_paper", "eac_recommended", "znn", "dls", "znn_recommended"]
+HELD_METHODS = METHODS + ["sync_strict"]  # the relative pose first: the held box only
 LABELS = {"eac_paper": "EAC-IK paper", "eac_recommended": "EAC-IK recommended",
-          "znn": "ZNN paper", "dls": "DLS paper", "znn_recommended": "ZNN recommended"}
+          "znn": "ZNN paper", "dls": "DLS paper", "znn_recommended": "ZNN recommended",
+          "sync_strict": "relative first, strict"}
 COLORS = {"eac_paper": "C0", "eac_recommended": "C1", "znn": "C2", "dls": "C3",
-          "znn_recommended": "C4"}
+          "znn_recommended": "C4", "sync_strict": "C5"}
 PATHS = ["section4", "circle", "transport"]
 
 
@@ -60,7 +62,7 @@ def hands_error(src, dst):
 def internal_force(src, dst):
     fig, axes = plt.subplots(2, 2, figsize=(10, 5.5), sharex=True)
     for j, snr in enumerate(["inf", "55"]):
-        for m in METHODS:
+        for m in HELD_METHODS:
             s = series(src, "transport", m, True, True, snr)
             axes[0, j].plot(s["t"], s["f_int"], color=COLORS[m], lw=0.8, label=LABELS[m])
             axes[1, j].plot(s["t"], s["t_int"], color=COLORS[m], lw=0.8)
@@ -159,7 +161,7 @@ def tables(src):
             "|---|---|---|---|---|---|---|---|"]
     for label, snr, shaped in (("shaped, no noise", "inf", "1"), ("shaped, SNR 55 dB", "55", "1"),
                                ("unshaped, SNR 55 dB", "55", "0")):
-        for m in METHODS:
+        for m in HELD_METHODS:
             r = get("transport", m, "1", snr, shaped)
             out.append("| %s | %s | %s / %s | %s / %s | %s / %s | %s / %s | %.0f | %s |" % (
                 label, m, f(r["f_int_mean"]), f(r["f_int_max"], 1, 1), f(r["t_int_mean"], 1, 3),

@@ -71,11 +71,11 @@ eacik_add_test(test_pipeline SOURCES test_pipeline.cpp)
 eacik_add_test(test_sync SOURCES test_sync.cpp LIBS eacik_test_robots COST 140)
 eacik_add_test(test_upper_body SOURCES test_upper_body.cpp LIBS eacik_test_robots COST 60)
 eacik_add_test(test_model_margins SOURCES test_model_margins.cpp)
-# The limit episodes: run-time sizes from the precompiled instances, one fixed size and float
-# instantiated here (in files of their own, which compile in parallel).
+# The limit episodes: run-time sizes in double and float from the precompiled instances, one
+# fixed size instantiated here (in a file of its own, which compiles in parallel).
 eacik_add_test(test_episodes SOURCES test_episodes.cpp test_episodes_fixed.cpp
                test_episodes_float.cpp LIBS eacik_test_robots COST 60)
-# The solver in float (instantiated here: the precompiled instances are double only).
+# The solver in float (precompiled, eacik/float.hpp).
 eacik_add_test(test_float SOURCES test_float.cpp count_new.cpp)
 target_link_options(test_float PRIVATE ${eacik_count_malloc})
 

@@ -14,7 +14,9 @@ using eacik_test::SweepReport;
 using Eac = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic>;
 using EacEuler = eacik::EacIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
 using Znn = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic>;
+using ZnnEuler = eacik::ZnnIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
 using Dls = eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic>;
+using DlsEuler = eacik::DlsIk<Eigen::Dynamic, Eigen::Dynamic, eacik::EulerZYX>;
 
 // Episodes per method in ctest (EACIK_EPISODES overrides): the recovery sweeps (seeds 1-50), and
 // the safety sweeps (fewer: they add no recovery criterion).
@@ -196,7 +198,7 @@ TEST(EpisodeSafety, Dls) {
 }
 
 // The recovery criterion (docs/reliability.md, "Robot-like generated models and the limit
-// episodes"), every method on seeds 1-50 in ctest (0.4-1.1 s an episode); the counts of larger
+// episodes"), every method on seeds 1-50 in ctest (0.15-0.5 s an episode); the counts of larger
 // runs are there. EACIK_EPISODES=100000 and EACIK_EPISODE_SEED for more, EACIK_EPISODE_LOG=<file>
 // for a line per episode.
 TEST(Episodes, EacRecovers) {
@@ -210,6 +212,12 @@ TEST(Episodes, ZnnRecovers) {
 }
 TEST(Episodes, DlsRecovers) {
   expect_recovery<Dls>("dls", kEpisodes);
+}
+TEST(Episodes, ZnnEulerZyxRecovers) {
+  expect_recovery<ZnnEuler>("znn_euler", kEpisodes);
+}
+TEST(Episodes, DlsEulerZyxRecovers) {
+  expect_recovery<DlsEuler>("dls_euler", kEpisodes);
 }
 
 }  // namespace

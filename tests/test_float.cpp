@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "eacik/float.hpp"
 #include "no_alloc_check.hpp"
 
 namespace {

@@ -9,3 +9,7 @@ target_compile_definitions(consumer PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/huma
 add_executable(consumer_dynamic dynamic.cpp)
 target_link_libraries(consumer_dynamic PRIVATE eacik::eacik)
 target_compile_definitions(consumer_dynamic PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/humanoid_upper_body_22dof.urdf")
+# A float solver through <eacik/float.hpp>.
+add_executable(consumer_float float.cpp)
+target_link_libraries(consumer_float PRIVATE eacik::eacik)
+target_compile_definitions(consumer_float PRIVATE EACIK_MODEL="${eacik_MODEL_DIR}/humanoid_upper_body_22dof.urdf")

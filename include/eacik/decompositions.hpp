@@ -51,12 +51,14 @@ Eigen::Matrix<Scalar, N, M> ldlt_solved(const Eigen::LDLT<Eigen::Matrix<Scalar, 
 }
 
 #ifndef EACIK_DYNAMIC_ONLY
-// What src/decompositions_*.cpp compile: the eigen-decompositions in double (6 and 12: the damped
-// laws), the LDL^T factors and solves in double and float (3: the reduced system's fallback; 6:
-// one arm; 12: both arms stacked, double only). EXTERN is `extern` here, empty there.
-#define EACIK_EIGEN_DECOMPOSITIONS(EXTERN) \
-  EACIK_SYMMETRIC_EIGEN(EXTERN, double, 6) \
-  EACIK_SYMMETRIC_EIGEN(EXTERN, double, 12)
+// What src/decompositions_*.cpp compile, in double and float: the eigen-decompositions (6 and 12:
+// the damped laws), the LDL^T factors and solves (3: the reduced system's fallback; 6: one arm;
+// 12: both arms stacked). EXTERN is `extern` here, empty there.
+#define EACIK_EIGEN_DECOMPOSITIONS(EXTERN)  \
+  EACIK_SYMMETRIC_EIGEN(EXTERN, double, 6)  \
+  EACIK_SYMMETRIC_EIGEN(EXTERN, double, 12) \
+  EACIK_SYMMETRIC_EIGEN(EXTERN, float, 6)   \
+  EACIK_SYMMETRIC_EIGEN(EXTERN, float, 12)
 #define EACIK_LDLT_DECOMPOSITIONS(EXTERN) \
   EACIK_LDLT(EXTERN, double, 3, 1)        \
   EACIK_LDLT(EXTERN, double, 6, 1)        \
@@ -64,7 +66,8 @@ Eigen::Matrix<Scalar, N, M> ldlt_solved(const Eigen::LDLT<Eigen::Matrix<Scalar, 
   EACIK_LDLT(EXTERN, double, 12, 1)       \
   EACIK_LDLT(EXTERN, float, 3, 1)         \
   EACIK_LDLT(EXTERN, float, 6, 1)         \
-  EACIK_LDLT_SOLVE(EXTERN, float, 6, 6)
+  EACIK_LDLT_SOLVE(EXTERN, float, 6, 6)   \
+  EACIK_LDLT(EXTERN, float, 12, 1)
 #define EACIK_SYMMETRIC_EIGEN(EXTERN, S, N)   \
   EXTERN template void symmetric_eigen<S, N>( \
       const Eigen::Matrix<S, N, N>&, int, Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, N, N>>&);

@@ -186,27 +186,32 @@ struct PySyncIk : PySolver {
   using PySolver::PySolver;
 };
 
-std::unique_ptr<PySolver> make(eacik::Method method, const eacik::Model& model,
-                               const eacik::DualArmTopology& topo, const eacik::SolverParams& p,
-                               Orientation orientation) {
-  if (orientation == Orientation::EulerZYX && method != eacik::Method::EacIk) {
-    throw py::value_error("orientation EulerZYX is available for EacIk only");
-  }
+// Every law with either convention is precompiled in libeacik at run-time sizes
+// (eacik/instances.hpp).
+template <typename O>
+std::unique_ptr<PySolver> make_with(eacik::Method method, const eacik::Model& model,
+                                    const eacik::DualArmTopology& topo,
+                                    const eacik::SolverParams& p) {
   switch (method) {
     case eacik::Method::Znn:
-      return std::make_unique<PyZnnIk>(std::make_unique<eacik::ZnnIk<Dyn, Dyn>>(model, topo, p));
+      return std::make_unique<PyZnnIk>(std::make_unique<eacik::ZnnIk<Dyn, Dyn, O>>(model, topo, p));
     case eacik::Method::Dls:
-      return std::make_unique<PyDlsIk>(std::make_unique<eacik::DlsIk<Dyn, Dyn>>(model, topo, p));
+      return std::make_unique<PyDlsIk>(std::make_unique<eacik::DlsIk<Dyn, Dyn, O>>(model, topo, p));
     case eacik::Method::Sync:
-      return std::make_unique<PySyncIk>(std::make_unique<eacik::SyncIk<Dyn, Dyn>>(model, topo, p));
+      return std::make_unique<PySyncIk>(
+          std::make_unique<eacik::SyncIk<Dyn, Dyn, O>>(model, topo, p));
     case eacik::Method::EacIk:
       break;
   }
-  if (orientation == Orientation::EulerZYX) {
-    return std::make_unique<PyEacIk>(
-        std::make_unique<eacik::EacIk<Dyn, Dyn, eacik::EulerZYX>>(model, topo, p));
-  }
-  return std::make_unique<PyEacIk>(std::make_unique<eacik::DynamicEacIk>(model, topo, p));
+  return std::make_unique<PyEacIk>(std::make_unique<eacik::EacIk<Dyn, Dyn, O>>(model, topo, p));
+}
+
+std::unique_ptr<PySolver> make(eacik::Method method, const eacik::Model& model,
+                               const eacik::DualArmTopology& topo, const eacik::SolverParams& p,
+                               Orientation orientation) {
+  if (orientation == Orientation::EulerZYX)
+    return make_with<eacik::EulerZYX>(method, model, topo, p);
+  return make_with<eacik::RotationVector>(method, model, topo, p);
 }
 
 eacik::Method method_from(py::handle m) {
@@ -1363,7 +1368,9 @@ void bind_solvers(py::module_& m) {
           "torso_names", [](PySolver& ps) { return ps.solver().kinematics().torso_names(); },
           "torso joint names");
 
-  const char* ctor_doc = "(model, topology, params=None): raises ModelError / ParameterError.";
+  const char* ctor_doc =
+      "(model, topology, params=None, orientation=Orientation.RotationVector): raises ModelError / "
+      "ParameterError.";
   py::class_<PyEacIk, PySolver>(m, "EacIk", "EAC-IK, sizes at run time.")
       .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
                        const eacik::SolverParams* p, Orientation o) {
@@ -1374,41 +1381,39 @@ void bind_solvers(py::module_& m) {
            "orientation"_a = Orientation::RotationVector, ctor_doc);
   py::class_<PyZnnIk, PySolver>(m, "ZnnIk", "The ZNN baseline, sizes at run time.")
       .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
-                       const eacik::SolverParams* p) {
+                       const eacik::SolverParams* p, Orientation o) {
              return std::unique_ptr<PyZnnIk>(static_cast<PyZnnIk*>(
-                 make(eacik::Method::Znn, md, t, p ? *p : eacik::SolverParams{},
-                      Orientation::RotationVector)
-                     .release()));
+                 make(eacik::Method::Znn, md, t, p ? *p : eacik::SolverParams{}, o).release()));
            }),
-           "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
+           "model"_a, "topology"_a, "params"_a = nullptr,
+           "orientation"_a = Orientation::RotationVector, ctor_doc);
   py::class_<PyDlsIk, PySolver>(m, "DlsIk", "The damped-least-squares baseline, sizes at run time.")
       .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
-                       const eacik::SolverParams* p) {
+                       const eacik::SolverParams* p, Orientation o) {
              return std::unique_ptr<PyDlsIk>(static_cast<PyDlsIk*>(
-                 make(eacik::Method::Dls, md, t, p ? *p : eacik::SolverParams{},
-                      Orientation::RotationVector)
-                     .release()));
+                 make(eacik::Method::Dls, md, t, p ? *p : eacik::SolverParams{}, o).release()));
            }),
-           "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
+           "model"_a, "topology"_a, "params"_a = nullptr,
+           "orientation"_a = Orientation::RotationVector, ctor_doc);
   py::class_<PySyncIk, PySolver>(m, "SyncIk",
                                  "The hands' relative pose first (SyncParams), sizes at run time.")
       .def(py::init([](const eacik::Model& md, const eacik::DualArmTopology& t,
-                       const eacik::SolverParams* p) {
+                       const eacik::SolverParams* p, Orientation o) {
              return std::unique_ptr<PySyncIk>(static_cast<PySyncIk*>(
-                 make(eacik::Method::Sync, md, t, p ? *p : eacik::SolverParams{},
-                      Orientation::RotationVector)
-                     .release()));
+                 make(eacik::Method::Sync, md, t, p ? *p : eacik::SolverParams{}, o).release()));
            }),
-           "model"_a, "topology"_a, "params"_a = nullptr, ctor_doc);
+           "model"_a, "topology"_a, "params"_a = nullptr,
+           "orientation"_a = Orientation::RotationVector, ctor_doc);
   m.def(
       "make_solver",
       [](py::handle method, const eacik::Model& md, const eacik::DualArmTopology& t,
-         const eacik::SolverParams* p) {
-        return make(method_from(method), md, t, p ? *p : eacik::SolverParams{},
-                    Orientation::RotationVector);
+         const eacik::SolverParams* p, Orientation o) {
+        return make(method_from(method), md, t, p ? *p : eacik::SolverParams{}, o);
       },
       "method"_a, "model"_a, "topology"_a, "params"_a = nullptr,
-      "A solver of the given Method (or 'eac', 'znn', 'dls'): an EacIk, ZnnIk or DlsIk.");
+      "orientation"_a = Orientation::RotationVector,
+      "A solver of the given Method (or 'eac', 'znn', 'dls', 'sync'): an EacIk, ZnnIk, DlsIk or "
+      "SyncIk.");
 }
 
 void bind_paper(py::module_& m) {

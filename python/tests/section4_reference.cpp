@@ -132,46 +132,61 @@ int main(int argc, char** argv) {
   const long steps = std::atol(argv[3]);
   const Eigen::VectorXd posture = eacik::paper::comfort_posture();
 
-  const std::pair<const char*, eacik::Method> methods[] = {
-      {"eac", eacik::Method::EacIk}, {"znn", eacik::Method::Znn}, {"dls", eacik::Method::Dls}};
+  // Steps `ik` along the path into dir/steps_<file>.csv.
+  const auto run = [&](eacik::DualArmSolver<Dyn, Dyn>& ik, const eacik::SolverParams& params,
+                       const std::string& file) {
+    ik.set_posture(posture);
+    Eigen::Vector3d qb, qbd;
+    eacik::paper::torso(0.0, qb, qbd);
+    Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
+    const auto start =
+        ik.solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0)),
+                        eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0)), q1, q2);
+    if (!start.converged) {
+      std::fprintf(stderr, "static solve: %s\n", start.message.c_str());
+      return false;
+    }
+    ik.reset(q1, q2);
+    auto in = ik.make_input();
+    auto out = ik.make_output();
+    std::ofstream f(dir + "/steps_" + file + ".csv");
+    f.precision(17);
+    for (long i = 0; i < steps; ++i) {
+      const double t = i * params.dt;
+      eacik::paper::torso(t, qb, qbd);
+      in.torso_position = qb;
+      in.torso_velocity = qbd;
+      for (int k = 0; k < 2; ++k) {
+        in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
+      }
+      const eacik::StepStatus status = ik.step(in, out);
+      // status, substeps, then command, command rate, IK state, eps
+      f << static_cast<int>(status) << ',' << out.diagnostics.substeps;
+      write(f, out.command_position);
+      write(f, out.command_velocity);
+      write(f, out.ik_position);
+      write(f, out.diagnostics.eps);
+      f << '\n';
+    }
+    return true;
+  };
+  const std::pair<const char*, eacik::Method> methods[] = {{"eac", eacik::Method::EacIk},
+                                                           {"znn", eacik::Method::Znn},
+                                                           {"dls", eacik::Method::Dls},
+                                                           {"sync", eacik::Method::Sync}};
   for (const auto& [config, params] : {std::pair{"recommended", eacik::SolverParams::recommended()},
                                        std::pair{"paper", eacik::SolverParams::paper()}}) {
     for (const auto& [name, method] : methods) {
-      auto ik = eacik::make_solver<Dyn, Dyn>(method, model, topo, params);
-      ik->set_posture(posture);
-      Eigen::Vector3d qb, qbd;
-      eacik::paper::torso(0.0, qb, qbd);
-      Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
-      const auto start =
-          ik->solve_static(qb, eacik::paper::to_pose_reference(eacik::paper::section4(0, 0.0)),
-                           eacik::paper::to_pose_reference(eacik::paper::section4(1, 0.0)), q1, q2);
-      if (!start.converged) {
-        std::fprintf(stderr, "static solve: %s\n", start.message.c_str());
-        return 1;
-      }
-      ik->reset(q1, q2);
-      auto in = ik->make_input();
-      auto out = ik->make_output();
-      std::ofstream f(dir + "/steps_" + config + "_" + name + ".csv");
-      f.precision(17);
-      for (long i = 0; i < steps; ++i) {
-        const double t = i * params.dt;
-        eacik::paper::torso(t, qb, qbd);
-        in.torso_position = qb;
-        in.torso_velocity = qbd;
-        for (int k = 0; k < 2; ++k) {
-          in.reference[k] = eacik::paper::to_pose_reference(eacik::paper::section4(k, t));
-        }
-        const eacik::StepStatus status = ik->step(in, out);
-        // status, substeps, then command, command rate, IK state, eps
-        f << static_cast<int>(status) << ',' << out.diagnostics.substeps;
-        write(f, out.command_position);
-        write(f, out.command_velocity);
-        write(f, out.ik_position);
-        write(f, out.diagnostics.eps);
-        f << '\n';
-      }
+      if (method == eacik::Method::Sync && std::string(config) == "paper") continue;
+      const std::string file = std::string(config) + "_" + name;
+      if (!run(*eacik::make_solver<Dyn, Dyn>(method, model, topo, params), params, file)) return 1;
     }
+  }
+  // Every method with Euler ZYX, recommended parameters.
+  for (const auto& [name, method] : methods) {
+    const eacik::SolverParams params = eacik::SolverParams::recommended();
+    auto ik = eacik::make_solver<Dyn, Dyn, eacik::EulerZYX>(method, model, topo, params);
+    if (!run(*ik, params, std::string("recommended_") + name + "_euler")) return 1;
   }
 
   // Kinematics at configurations q = posture + 0.1 * s * (1, -1, 1, ...), s = 0 .. 4.

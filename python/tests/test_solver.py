@@ -48,6 +48,30 @@ def test_step_equals_cpp_bit_for_bit(model, topo, cpp_reference, config, method)
     assert not np.array_equal(rows[0, 2:18], rows[-1, 2:18])  # the path moved the joints
 
 
+@pytest.mark.parametrize("method", ["eac", "znn", "dls", "sync"])
+@pytest.mark.parametrize("orientation", ["rotation_vector", "euler"])
+def test_every_method_and_convention_equals_cpp(model, topo, cpp_reference, method, orientation):
+    """Every law with either orientation convention (the precompiled instances), bit for bit."""
+    euler = orientation == "euler"
+    rows = read_csv(cpp_reference / f"steps_recommended_{method}{'_euler' if euler else ''}.csv")
+    o = eacik.Orientation.EulerZYX if euler else eacik.Orientation.RotationVector
+    ik = eacik.make_solver(method, model, topo, eacik.SolverParams.recommended(), orientation=o)
+    assert ik.method == method
+    start(ik)
+    res = ik.run(**eacik.paper.section4_path(np.arange(STEPS) * 1e-3))
+    got = np.hstack([res.command_position, res.command_velocity, res.ik_position, res.eps])
+    assert np.array_equal(res.status, rows[:, 0].astype(np.uint8))
+    assert np.array_equal(got, rows[:, 2:]), np.max(np.abs(got - rows[:, 2:]))
+
+
+def test_the_conventions_differ(cpp_reference):
+    """The Euler ZYX runs are not the rotation-vector ones (the orientation reaches the solver)."""
+    for method in ["eac", "znn", "dls", "sync"]:
+        rv = read_csv(cpp_reference / f"steps_recommended_{method}.csv")
+        zyx = read_csv(cpp_reference / f"steps_recommended_{method}_euler.csv")
+        assert not np.array_equal(rv[:, 2:], zyx[:, 2:]), method
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_input_output_objects_and_run_equal_cpp(model, topo, cpp_reference, method):
     rows = read_csv(cpp_reference / f"steps_recommended_{method}.csv")
