@@ -45,7 +45,8 @@ struct Method {
 std::vector<Method> methods() {
   eacik::SolverParams weighted;
   weighted.sync.mode = eacik::SyncMode::Weighted;
-  // The carrying configuration: no retreat out of limit traps (it ignores the relative pose).
+  // Without the retreat out of limit traps (with it, the defaults: the retreat keeps the
+  // relative pose, recovery.keep_relative).
   eacik::SolverParams carrying;
   carrying.recovery.enabled = false;
   return {{"eac_paper", 0, eacik::SolverParams::paper()},

@@ -94,6 +94,42 @@ TEST(NoAlloc, UpperBodyDynamic) {
   }
 }
 
+// The relative-first law's retreat out of a limit trap (its joint motion corrected by the relative
+// task, recovery.keep_relative): both hands carried 0.6 m forward, out of reach, and held there
+// still until the stall starts a retreat; no allocation through it, and the retreat happens.
+TEST(NoAlloc, SyncRetreatKeepingTheRelativePose) {
+  const auto& robot = eacik_test::PaperRobot::get();
+  const Eigen::VectorXd posture = eacik::paper::comfort_posture();
+  Eigen::Vector3d qb, qbd;
+  eacik::paper::torso(0.0, qb, qbd);
+  eacik::SyncIk<Eigen::Dynamic, Eigen::Dynamic> ik(robot.model, robot.topo);
+  ik.set_posture(posture);
+  Eigen::VectorXd q1 = posture.head(8), q2 = posture.tail(8);
+  auto left = ik.kinematics().make_tip(0), right = ik.kinematics().make_tip(1);
+  ASSERT_TRUE(ik.kinematics().compute(qb, q1, q2, left, right));
+  ik.reset(q1, q2);
+  auto in = ik.make_input();
+  auto out = ik.make_output();
+  in.torso_position = qb;
+  const long before = eacik_test::g_allocations.load();
+  long retreating = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 4000; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      const auto& tip = k == 0 ? left : right;
+      in.reference[k].position = tip.position;
+      in.reference[k].rotation = tip.rotation;
+      if (i >= 200) in.reference[k].position.x() += 0.6;
+    }
+    ik.step(in, out);
+    retreating += out.diagnostics.flags.retreating;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(eacik_test::g_allocations.load() - before, 0) << "heap allocations in 4000 steps";
+  EXPECT_GT(retreating, 0) << "no retreat in 4 s";
+  EXPECT_TRUE(out.command_position.allFinite());
+}
+
 // A farm of solvers of one robot is built by copying one: the copies share the robot's immutable
 // description (DualArmKinematics), so copying a fixed-size solver allocates nothing, and each
 // copy then runs on its own state.

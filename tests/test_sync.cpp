@@ -151,6 +151,58 @@ TEST(SyncLaw, IsZnnWhereBothHandsCanBeTracked) {
   }
 }
 
+// The retreat out of a limit trap with the relative pose kept (recovery.keep_relative, the
+// default), on random robots carried out of reach and against the torso, the cases whose targets,
+// held still, start retreats. Every retreat strains the object less than the same retreat in
+// joint space alone (keep_relative = false), which strains it by up to 0.24 m. Within 1 mm and
+// 10 mrad (or the strain it started from, on a robot where the strict priority had lost the
+// relative pose before: docs/results.md): 24 of the 26 retreats; two (robots 13 and 21, out of
+// reach) reach 1.23 and 1.02 mm. Asserted: no third.
+TEST(SyncLaw, TheRetreatKeepsTheRelativePose) {
+  const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
+  long retreats = 0, episodes = 0, from_strain = 0, over = 0;
+  double worst_kept = 0, worst_joint_space = 0;
+  for (long i = 0; i < seeds.count; ++i) {
+    const std::uint64_t seed = seeds.first + std::uint64_t(i);
+    const GeneratedRobot r(eacik_test::random_robot_spec(seed));
+    for (int v : {0, 3}) {
+      if (v == 3 && r.kin.nb() == 0) continue;
+      const HeldCase c = make_case(r, seed, v);
+      eacik::SolverParams joint_space;
+      joint_space.recovery.keep_relative = false;
+      const auto a = run_case<Sync>(r, c, eacik::SolverParams{});
+      const auto b = run_case<Sync>(r, c, joint_space);
+      ASSERT_TRUE(a.finite) << "seed " << seed << " " << c.name;
+      EXPECT_LE(a.max_violation, 0.0) << "seed " << seed << " " << c.name;
+      EXPECT_LE(a.max_speed_ratio, 1 + 1e-8) << "seed " << seed << " " << c.name;
+      if (a.retreat_periods == 0) continue;
+      ++episodes;
+      retreats += a.retreat_periods;
+      worst_kept = std::max(worst_kept, a.retreat_strain[0]);
+      worst_joint_space = std::max(worst_joint_space, b.retreat_strain[0]);
+      const bool entered_strained =
+          a.retreat_entry_strain[0] > 1e-3 || a.retreat_entry_strain[1] > 1e-2;
+      from_strain += entered_strained;
+      const bool within = a.retreat_strain[0] <= std::max(1e-3, a.retreat_entry_strain[0]) &&
+                          a.retreat_strain[1] <= std::max(1e-2, a.retreat_entry_strain[1]);
+      if (!within) {
+        ++over;
+        std::cout << "seed " << seed << " " << c.name << ": strain in the retreat "
+                  << a.retreat_strain[0] << " m / " << a.retreat_strain[1] << " rad, before it "
+                  << a.retreat_entry_strain[0] << " m / " << a.retreat_entry_strain[1] << " rad\n";
+      }
+      EXPECT_LE(a.retreat_strain[0], b.retreat_strain[0] + 1e-6)
+          << "seed " << seed << " " << c.name;
+    }
+  }
+  std::cout << "[ retreat ] episodes with a retreat " << episodes << " | periods " << retreats
+            << " | entered over 1 mm / 10 mrad " << from_strain << " | over 1 mm / 10 mrad in it "
+            << over << " | worst strain " << worst_kept << " m kept, " << worst_joint_space
+            << " m in joint space\n";
+  EXPECT_GT(episodes, 10);
+  EXPECT_LE(over, 2);
+}
+
 struct PriorityCount {
   long episodes = 0;   // episodes run
   long worse = 0;      // episodes where the strict priority's largest strain exceeds ZNN's and 1 mm

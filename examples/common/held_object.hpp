@@ -94,6 +94,10 @@ struct RunFigures {
   double max_speed_ratio = 0;  ///< max |theta_c'| / speed limit [-]
   /// Strain at theta per period [m], [rad] (with `keep_series`).
   std::vector<std::array<double, 2>> series;
+  long retreat_periods = 0;  ///< periods of a retreat out of a limit trap (flags.retreating)
+  std::array<double, 2> retreat_strain{{0, 0}};  ///< largest strain in them [m], [rad]
+  /// Largest strain in a period just before a retreat started [m], [rad].
+  std::array<double, 2> retreat_entry_strain{{0, 0}};
 };
 
 /// Runs Solver ik from its reset state along `schedule` for `duration` s; phases must cover it
@@ -113,6 +117,8 @@ RunFigures run(Solver& ik, const Grasp& grasp, const std::function<void(double, 
   for (const Phase& p : phases) run.phases.push_back(PhaseFigures{p.name});
   std::vector<double> within_since(phases.size(), -1);
   Motion m, next;
+  bool was_retreating = false;
+  std::array<double, 2> last_strain{{0, 0}};
   const long steps = std::lround(duration / dt);
   for (long i = 0; i < steps; ++i) {
     const double t = double(i) * dt;
@@ -164,6 +170,17 @@ RunFigures run(Solver& ik, const Grasp& grasp, const std::function<void(double, 
       f.command_strain_max[c] = std::max(f.command_strain_max[c], strains[1][c]);
     }
     if (keep_series) run.series.push_back(strains[0]);
+    if (out.diagnostics.flags.retreating) {
+      ++run.retreat_periods;
+      for (int c = 0; c < 2; ++c) {
+        run.retreat_strain[c] = std::max(run.retreat_strain[c], strains[0][c]);
+        if (!was_retreating) {
+          run.retreat_entry_strain[c] = std::max(run.retreat_entry_strain[c], last_strain[c]);
+        }
+      }
+    }
+    was_retreating = out.diagnostics.flags.retreating;
+    last_strain = strains[0];
     ++f.periods;
     f.limited += st == eacik::StepStatus::Limited;
     f.degraded += st == eacik::StepStatus::Degraded;

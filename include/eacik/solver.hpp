@@ -672,12 +672,32 @@ Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(const I
   integrator_.restart();
   const JointVector& target =
       retreat_targets_.target(in.reference, in.torso_position, secondary_.posture());
+  // A law that holds the hands' relative pose (SyncLaw) corrects the joint-space retreat with its
+  // relative task, at the state of the period's start.
+  const auto correct = [&](JointVector& rate) {
+    if constexpr (keeps_relative<LawImpl, Terms, JointVector>::value) {
+      if (!params_.recovery.keep_relative) return;
+      prepare(theta_, Scalar(0), in, d.flags);
+      Terms t;
+      t.task = &task_;
+      t.jacobian = {&J1_[0], &J1_[1]};
+      t.free_jacobian = t.jacobian;
+      t.motion = &a_;
+      t.poses = &poses_;
+      t.gain = gain_fixed_;
+      t.na = na_;
+      correction_ = rate;
+      law_.keep_relative(t, correction_, rate);
+    } else {
+      (void)rate;
+    }
+  };
   return retreat_period(
       limits_, params_.recovery, Scalar(params_.dt), target,
       [&](const JointVector& q, const JointVector& t, JointVector& v) {
         secondary_.offset(q, t, v);
       },
-      theta_, rate_, lo_, d.flags);
+      correct, theta_, rate_, lo_, d.flags);
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,

@@ -664,8 +664,8 @@ Scalar UpperBodyIk<NB, NA, Orientation, Scalar>::retreat(const Input& in, Diagno
   const JointVector& target = retreat_targets_.target(in.reference, no_key_, posture_);
   return retreat_period(
       limits_, params_.recovery, Scalar(params_.dt), target,
-      [&](const JointVector& q, const JointVector& t, JointVector& v) { offset(q, t, v); }, theta_,
-      rate_, lo_, d.flags);
+      [&](const JointVector& q, const JointVector& t, JointVector& v) { offset(q, t, v); },
+      [](JointVector&) {}, theta_, rate_, lo_, d.flags);
 }
 
 template <int NB, int NA, typename Orientation, typename Scalar>

@@ -138,6 +138,7 @@ class RecoveryParams:
     retreat_gain: float
     retreat_tolerance: float
     retreat_time: float
+    keep_relative: bool
     def __init__(self) -> None: ...
 
 class IntegrationParams:

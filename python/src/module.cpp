@@ -401,9 +401,11 @@ void bind_params(py::module_& m) {
       .EACIK_FIELD(eacik::RecoveryParams, retreat_tolerance,
                    "the retreat ends with every joint this close to its target [rad] or [m]")
       .EACIK_FIELD(eacik::RecoveryParams, retreat_time, "... or after this long [s]")
-      .def("__repr__",
-           repr("RecoveryParams", {"enabled", "stall_time", "stall_error", "progress",
-                                   "retreat_gain", "retreat_tolerance", "retreat_time"}));
+      .EACIK_FIELD(eacik::RecoveryParams, keep_relative,
+                   "SyncIk: the retreat keeps the hands' relative pose")
+      .def("__repr__", repr("RecoveryParams",
+                            {"enabled", "stall_time", "stall_error", "progress", "retreat_gain",
+                             "retreat_tolerance", "retreat_time", "keep_relative"}));
   py::class_<eacik::IntegrationParams>(m, "IntegrationParams",
                                        "Integrator and sub-steps (SolverParams.integration).")
       .def(py::init<>())

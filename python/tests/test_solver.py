@@ -345,6 +345,7 @@ def test_parameters(model, topo):
     assert p.limits.saturate_in_solve and q.limits.saturate_in_solve
     assert q.secondary.feedforward is False and q.znn.block_diagonal is False
     assert p.dls.mode == eacik.DampingMode.Adaptive and p.znn.activation == eacik.Activation.Linear
+    assert p.recovery.keep_relative and "keep_relative=True" in repr(p.recovery)
     p.task.gamma = 20.0  # nested fields write through
     assert p.task.gamma == 20.0 and eacik.SolverParams().task.gamma == 100.0
     c = p.copy()

@@ -84,15 +84,18 @@ bool references_still(const std::array<PoseReference<Scalar>, 2>& reference,
 /// One period of the retreat out of a limit trap: theta toward `target` at recovery.retreat_gain,
 /// position limits per joint, then one scaling to the speed limits (the direction kept).
 /// offset(theta, target, v) writes v = target - theta (a continuous joint toward the nearest turn
-/// of its target); `rate` and `scratch` are workspace. Returns the distance left, max over joints
-/// [rad] or [m].
-template <int NJ, typename Scalar, typename Offset>
+/// of its target); correct(rate) may change that joint rate before the limits (the relative-first
+/// law keeps the relative pose with it); `rate` and `scratch` are workspace. Returns the distance
+/// left, max over joints [rad] or [m].
+template <int NJ, typename Scalar, typename Offset, typename Correct>
 Scalar retreat_period(const JointLimits<NJ, Scalar>& limits, const RecoveryParams& recovery,
                       Scalar dt, const Eigen::Matrix<Scalar, NJ, 1>& target, Offset&& offset,
-                      Eigen::Matrix<Scalar, NJ, 1>& theta, Eigen::Matrix<Scalar, NJ, 1>& rate,
-                      Eigen::Matrix<Scalar, NJ, 1>& scratch, StepFlags& flags) {
+                      Correct&& correct, Eigen::Matrix<Scalar, NJ, 1>& theta,
+                      Eigen::Matrix<Scalar, NJ, 1>& rate, Eigen::Matrix<Scalar, NJ, 1>& scratch,
+                      StepFlags& flags) {
   offset(theta, target, rate);
   rate *= Scalar(recovery.retreat_gain);
+  correct(rate);
   limits.clamp_rate(theta, dt, rate, flags);
   limits.step(theta, dt, rate, scratch);
   offset(theta, target, scratch);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <type_traits>
+#include <utility>
 
 #include "eacik/stages/secondary.hpp"
 #include "eacik/stages/task.hpp"
@@ -43,6 +44,16 @@ struct reads_poses<L, std::void_t<decltype(L::kPoses)>> : std::bool_constant<L::
 struct NoHandPoses {};
 template <typename L, int NA, typename Scalar>
 using HandPosesFor = std::conditional_t<reads_poses<L>::value, HandPoses<NA, Scalar>, NoHandPoses>;
+
+/// Whether a law's workspace I can correct a joint rate so that the hands' relative pose is held
+/// (I::keep_relative(terms, v, rate); SyncLaw), for the retreat out of a limit trap.
+template <typename I, typename T, typename V, typename = void>
+struct keeps_relative : std::false_type {};
+template <typename I, typename T, typename V>
+struct keeps_relative<I, T, V,
+                      std::void_t<decltype(std::declval<I&>().keep_relative(
+                          std::declval<const T&>(), std::declval<const V&>(), std::declval<V&>()))>>
+    : std::true_type {};
 
 /// Whether the limit-aware solve holds a joint outside its box at every task scale first, for law
 /// L (L::kHoldStuckFirst; SaturatedSolve).

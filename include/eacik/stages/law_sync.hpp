@@ -90,41 +90,9 @@ struct SyncLaw {
     /// rate = u + the prioritized (or weighted) correction of both tasks.
     void solve(const Terms& t, const JointVector& u, JointVector& rate, LawReport<Scalar>& r) {
       const TaskState<Scalar>& s = *t.task;
-      using std::sqrt;
-      // Rows weighted by M^(1/2): the least-squares metric is the weighted norm's (eq. 7).
-      Vector6 w;
-      w << Vector3::Constant(sqrt(s.position_weight)),
-          Vector3::Constant(sqrt(s.orientation_weight));
-      const HandPoses<NA, Scalar>& h = *t.poses;
-      // The relative task: the right hand's pose in the left hand's frame as in the references.
-      // Rc takes the left reference's frame to the left hand's: the right hand is wanted at
-      // p1 + c, c = Rc (p2r - p1r), rotated as Rc R2r.
-      const Matrix3 Rc = h.rotation[0] * h.ref_rotation[0].transpose();
-      const Vector3 d_ref = h.ref_position[1] - h.ref_position[0];
-      const Vector3 c = Rc * d_ref;
-      Vector6 e;
-      e.template head<3>() = c - (h.position[1] - h.position[0]);
-      e.template tail<3>() =
-          so3_log<Scalar>(Matrix3(Rc * h.ref_rotation[1]) * h.rotation[1].transpose());
-      // (v2 - v1) + c x w1 = Rc ((v2r - v1r) - w1r x d_ref) + k e_p,  w2 - w1 = Rc (w2r - w1r) +
-      // k e_o, less what the torso's rate does to both.
-      Vector6 relative;
-      relative.template head<3>() =
-          Rc * ((h.ref_linear[1] - h.ref_linear[0]) - h.ref_angular[0].cross(d_ref)) +
-          t.gain * e.template head<3>();
-      relative.template tail<3>() =
-          Rc * (h.ref_angular[1] - h.ref_angular[0]) + t.gain * e.template tail<3>();
-      const Vector6& t1 = h.torso_twist[0];
-      const Vector6& t2 = h.torso_twist[1];
-      relative.template head<3>() -=
-          (t2.template head<3>() - t1.template head<3>()) + c.cross(Vector3(t1.template tail<3>()));
-      relative.template tail<3>() -= t2.template tail<3>() - t1.template tail<3>();
-      relative = w.cwiseProduct(relative);
-      // The free columns (every column when no joint is held); what u does, with every column.
-      relative_rows(t, t.free ? h.free : h.geometric, c, w, Jr_);
-      if (t.free) relative_rows(t, h.geometric, c, w, Jf_);
-      Vector6 rel_done;
-      rel_done.noalias() = (t.free ? Jf_ : Jr_) * u;
+      const Vector6 w = row_weights(s);
+      Vector6 relative, rel_done;
+      relative_task(t, u, w, relative, rel_done);
       // The mean task, as each hand's ZNN row: [J11, J12] thd / 2 = (r_1 + r_2) / 2.
       const auto& a = *t.motion;
       const Vector6 r1 = a[0] + t.gain * s.e1, r2 = a[1] + t.gain * s.e2;
@@ -169,6 +137,21 @@ struct SyncLaw {
       r.damped = r.damping > Scalar(0);
     }
 
+    /// rate = v corrected by the relative task alone: v + Jr^T Gr (relative - Jr v), every joint
+    /// free (the strict solve without the mean task). The retreat out of a limit trap moves the
+    /// joints with it, so that the hands' relative pose is held on the way. `rate` may not be v.
+    void keep_relative(const Terms& t, const JointVector& v, JointVector& rate) {
+      const Vector6 w = row_weights(*t.task);
+      Vector6 relative, rel_done;
+      relative_task(t, v, w, relative, rel_done);
+      Matrix6 A;
+      A.noalias() = Jr_ * Jr_.transpose();
+      Scalar mu = 0, eig = 0;
+      damped_inverse(A, Gr_, mu, eig);
+      rate = v;
+      rate.noalias() += Jr_.transpose() * (Gr_ * (relative - rel_done));
+    }
+
     /// The part of the last solve's rate that scales with the task rate that may give way: the
     /// mean task's (strict), both tasks' (weighted).
     void task_part(const Terms& /*t*/, JointVector& task) const {
@@ -180,6 +163,50 @@ struct SyncLaw {
     }
 
    private:
+    // Rows weighted by M^(1/2): the least-squares metric is the weighted norm's (eq. 7).
+    static Vector6 row_weights(const TaskState<Scalar>& s) {
+      using std::sqrt;
+      Vector6 w;
+      w << Vector3::Constant(sqrt(s.position_weight)),
+          Vector3::Constant(sqrt(s.orientation_weight));
+      return w;
+    }
+
+    // The relative task's rate (weighted) into `relative`, its rows on the free columns into Jr_
+    // (and on every column into Jf_ while joints are held), and what u does to it, with every
+    // column, into `rel_done`.
+    void relative_task(const Terms& t, const JointVector& u, const Vector6& w, Vector6& relative,
+                       Vector6& rel_done) {
+      const HandPoses<NA, Scalar>& h = *t.poses;
+      // The relative task: the right hand's pose in the left hand's frame as in the references.
+      // Rc takes the left reference's frame to the left hand's: the right hand is wanted at
+      // p1 + c, c = Rc (p2r - p1r), rotated as Rc R2r.
+      const Matrix3 Rc = h.rotation[0] * h.ref_rotation[0].transpose();
+      const Vector3 d_ref = h.ref_position[1] - h.ref_position[0];
+      const Vector3 c = Rc * d_ref;
+      Vector6 e;
+      e.template head<3>() = c - (h.position[1] - h.position[0]);
+      e.template tail<3>() =
+          so3_log<Scalar>(Matrix3(Rc * h.ref_rotation[1]) * h.rotation[1].transpose());
+      // (v2 - v1) + c x w1 = Rc ((v2r - v1r) - w1r x d_ref) + k e_p,  w2 - w1 = Rc (w2r - w1r) +
+      // k e_o, less what the torso's rate does to both.
+      relative.template head<3>() =
+          Rc * ((h.ref_linear[1] - h.ref_linear[0]) - h.ref_angular[0].cross(d_ref)) +
+          t.gain * e.template head<3>();
+      relative.template tail<3>() =
+          Rc * (h.ref_angular[1] - h.ref_angular[0]) + t.gain * e.template tail<3>();
+      const Vector6& t1 = h.torso_twist[0];
+      const Vector6& t2 = h.torso_twist[1];
+      relative.template head<3>() -=
+          (t2.template head<3>() - t1.template head<3>()) + c.cross(Vector3(t1.template tail<3>()));
+      relative.template tail<3>() -= t2.template tail<3>() - t1.template tail<3>();
+      relative = w.cwiseProduct(relative);
+      // The free columns (every column when no joint is held); what u does, with every column.
+      relative_rows(t, t.free ? h.free : h.geometric, c, w, Jr_);
+      if (t.free) relative_rows(t, h.geometric, c, w, Jf_);
+      rel_done.noalias() = (t.free ? Jf_ : Jr_) * u;
+    }
+
     template <typename Mat>
     static auto cols(Mat& m, const Terms& t, int k) {
       if constexpr (NA == Eigen::Dynamic) {

@@ -33,6 +33,10 @@ struct RecoveryParams {
   /// The retreat ends when every joint is this close to its target [rad] or [m].
   double retreat_tolerance = 0.05;
   double retreat_time = 3.0;  ///< ... or after this long [s]
+  /// With the relative-first law (SyncIk): the retreat keeps the hands' relative pose, its joint
+  /// motion corrected by the relative task (the strict solve without the mean task); other laws
+  /// ignore it.
+  bool keep_relative = true;
 
   /// Throws ParameterError naming the first bad field.
   template <typename Scalar = double>
