@@ -247,6 +247,96 @@ TEST(LimitAwareSolve, AJointOverItsSpeedLimitInTheNullSpaceIsHeldAlone) {
   }
 }
 
+// The relative-first law's rules (stuck_first): a joint at its upper position limit that the
+// secondary rate pushes outward, and speed limits that no free set meets at any task scale. The
+// reference algorithm falls back to every joint free, joint 3 moving outward at 0.5 (the clamp
+// after the solve then stops it alone, and the task with it). With stuck_first the position hold
+// stays, the speed holds come back to the uniform scaling after the solve, and the task rows do
+// what the task scaled to zero asks (nothing) before and after that scaling.
+TEST(LimitAwareSolve, WhereNoSetFitsThePositionHoldsStay) {
+  LinearTask t;
+  t.A << 1, 1, 0.5, 0, 0, 1, 1, 1;
+  t.x << 1e-6, 1e-6;
+  t.u << 0, -0.8, 0.4, 1;
+  const Eigen::Vector4d vmax(0.1, 0.4, 0.1, 0.5);
+  Eigen::Vector4d lo = -vmax, hi = vmax, rate;
+  hi[3] = 0;  // at its upper limit
+  eacik::SaturatedSolve<4, double> reference(vmax, 1, 4, 2);
+  (void)reference.solve(lo, hi, t, rate);
+  EXPECT_GT(rate[3], 0.4);  // outward at a position limit
+  eacik::SaturatedSolve<4, double> sns(vmax, 1, 4, 2, true);
+  const auto rep = sns.solve(lo, hi, t, rate);
+  EXPECT_EQ(sns.free(), Eigen::Vector4d(1, 1, 1, 0)) << rate.transpose();
+  EXPECT_EQ(rate[3], 0.0);
+  EXPECT_EQ(rep.scale, 0.0);
+  EXPECT_TRUE(rep.position);
+  EXPECT_LT((t.A * rate).norm(), 1e-12);
+  // The uniform scaling after the solve (JointLimits::clamp_rate) brings it into the box.
+  const eacik::JointLimits<4, double> limits(Eigen::Vector4d::Constant(-10),
+                                             Eigen::Vector4d(10, 10, 10, 0), vmax);
+  eacik::StepFlags flags;
+  limits.clamp_rate(Eigen::Vector4d(0, 0, 0, 0), 1e-3, rate, flags);
+  EXPECT_TRUE(flags.velocity_limited);
+  EXPECT_FALSE(flags.position_limited);
+  EXPECT_TRUE((rate.array() <= hi.array()).all() && (rate.array() >= lo.array()).all())
+      << rate.transpose();
+  EXPECT_LT((t.A * rate).norm(), 1e-12);
+}
+
+// A law that reports when held joints leave its task short of rank (SyncLaw's relative task).
+// Here the joints 0 and 2 alone move the first row: the reference algorithm holds both at their
+// speed bounds, and the first row gets 0.5 of its 0.9 at a reported scale of 1 (the direction
+// lost). Told that the second hold left the task short of rank, the solve stops at the best set
+// before it and scales the task instead, its direction kept.
+struct RankTask {
+  Eigen::Matrix<double, 2, 4> A;
+  Eigen::Vector2d x;
+  Eigen::Vector4d last_task = Eigen::Vector4d::Zero();
+  bool report = true;  // short_of_rank() says so
+  bool short_rank = false;
+  void solve(const Eigen::Vector4d* free, const Eigen::Vector4d* fixed, Eigen::Vector4d& rate) {
+    Eigen::Matrix<double, 2, 4> Aw = A;
+    Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    if (free) {
+      Aw = A * free->asDiagonal();
+      b = *fixed;
+    }
+    Eigen::Matrix2d G = Aw * Aw.transpose();
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(G).eigenvalues()[0];
+    short_rank = report && free && smallest < 1e-6;
+    if (smallest < 1e-6) G.diagonal().array() += 1e-4;  // damped where short of rank
+    last_task = Aw.transpose() * G.ldlt().solve(x);
+    rate = b + Aw.transpose() * G.ldlt().solve(Eigen::Vector2d(x - A * b));
+  }
+  void task_part(Eigen::Vector4d& task) const { task = last_task; }
+  bool short_of_rank() const { return short_rank; }
+};
+
+TEST(LimitAwareSolve, AHoldThatLeavesTheTaskShortOfRankEndsTheSearch) {
+  RankTask t;
+  t.A << 1, 0, 1, 0, 0, 1, 0, 1;
+  t.x << 0.9, -0.6;
+  const Eigen::Vector4d vmax(0.2, 0.5, 0.3, 0.5);
+  const Eigen::Vector4d lo = -vmax, hi = vmax;
+  Eigen::Vector4d rate;
+  t.report = false;
+  eacik::SaturatedSolve<4, double> blind(vmax, 1, 4, 2, true);
+  const auto lost = blind.solve(lo, hi, t, rate);
+  EXPECT_EQ(blind.free(), Eigen::Vector4d(0, 1, 0, 1));
+  EXPECT_EQ(lost.scale, 1.0);
+  EXPECT_GT((t.A * rate - t.x).norm(), 0.3);
+  t.report = true;
+  eacik::SaturatedSolve<4, double> sns(vmax, 1, 4, 2, true);
+  const auto rep = sns.solve(lo, hi, t, rate);
+  EXPECT_EQ(sns.free(), Eigen::Vector4d(0, 1, 1, 1));
+  EXPECT_GT(rep.scale, 0.5);
+  EXPECT_LT(rep.scale, 1.0);
+  EXPECT_MAT_NEAR(Eigen::Vector2d(t.A * rate), Eigen::Vector2d(rep.scale * t.x), 1e-12);
+  EXPECT_TRUE((rate.array() <= hi.array() + 1e-15).all() &&
+              (rate.array() >= lo.array() - 1e-15).all())
+      << rate.transpose();
+}
+
 // On the robot: with one arm joint at its upper limit and the target beyond it, the solve holds
 // that joint (no rate outward), says so, and keeps every joint inside its limits.
 TEST(LimitAwareSolve, AJointAtItsLimitIsHeldAndSaysSo) {

@@ -2,7 +2,7 @@
 // can be tracked it is ZNN; where they cannot (a held object carried out of reach, sideways into
 // the joint limits, shaken faster than the joints can follow, or against a torso motion), the
 // strict priority keeps the held object within 1 mm and 10 mrad wherever ZNN lets it strain more
-// than 1 cm when shaken or against the torso (out of reach and into the limits: counted).
+// than 1 cm.
 #include <gtest/gtest.h>
 
 #include "../examples/common/held_object.hpp"
@@ -154,10 +154,10 @@ TEST(SyncLaw, IsZnnWhereBothHandsCanBeTracked) {
 // The retreat out of a limit trap with the relative pose kept (recovery.keep_relative, the
 // default), on random robots carried out of reach and against the torso, the cases whose targets,
 // held still, start retreats. Every retreat strains the object less than the same retreat in
-// joint space alone (keep_relative = false), which strains it by up to 0.24 m. Within 1 mm and
-// 10 mrad (or the strain it started from, on a robot where the strict priority had lost the
-// relative pose before: docs/results.md): 24 of the 26 retreats; two (robots 13 and 21, out of
-// reach) reach 1.23 and 1.02 mm. Asserted: no third.
+// joint space alone (keep_relative = false), which strains it by up to 0.24 m, and none strains
+// it beyond 1 mm and 10 mrad, nor starts strained beyond that. (Before a joint that the correction
+// carries across a position limit was held, and the rest corrected again, robots 13 and 21 reached
+// 1.23 and 1.02 mm: the clamp after the correction stopped that joint alone.)
 TEST(SyncLaw, TheRetreatKeepsTheRelativePose) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
   long retreats = 0, episodes = 0, from_strain = 0, over = 0;
@@ -183,8 +183,7 @@ TEST(SyncLaw, TheRetreatKeepsTheRelativePose) {
       const bool entered_strained =
           a.retreat_entry_strain[0] > 1e-3 || a.retreat_entry_strain[1] > 1e-2;
       from_strain += entered_strained;
-      const bool within = a.retreat_strain[0] <= std::max(1e-3, a.retreat_entry_strain[0]) &&
-                          a.retreat_strain[1] <= std::max(1e-2, a.retreat_entry_strain[1]);
+      const bool within = a.retreat_strain[0] <= 1e-3 && a.retreat_strain[1] <= 1e-2;
       if (!within) {
         ++over;
         std::cout << "seed " << seed << " " << c.name << ": strain in the retreat "
@@ -200,7 +199,8 @@ TEST(SyncLaw, TheRetreatKeepsTheRelativePose) {
             << over << " | worst strain " << worst_kept << " m kept, " << worst_joint_space
             << " m in joint space\n";
   EXPECT_GT(episodes, 10);
-  EXPECT_LE(over, 2);
+  EXPECT_EQ(from_strain, 0);
+  EXPECT_EQ(over, 0);
 }
 
 struct PriorityCount {
@@ -214,7 +214,7 @@ struct PriorityCount {
 };
 
 // The priority over random robots and the four cases: within 1 mm and 10 mrad wherever ZNN's strain
-// exceeds 1 cm, where that holds (below); limits and finiteness throughout.
+// exceeds 1 cm; limits and finiteness throughout.
 TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
   std::array<PriorityCount, 4> count;
@@ -263,14 +263,10 @@ TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
               << " | strict over 1 mm / 10 mrad " << n.violated << " | worst " << n.worst_p
               << " m / " << n.worst_a << " rad | episodes strained more than ZNN " << n.worse
               << "\n";
-    // Shaken and against the torso: within 1 mm and 10 mrad wherever ZNN exceeds 1 cm, and never
-    // a larger strain than ZNN's (beyond 1 mm). Carried out of reach or sideways into the limits,
-    // some robots (a 6-joint arm with a narrow joint, slow shoulders) lose the relative pose too:
-    // docs/results.md counts them; not asserted.
-    if (v == 2 || v == 3) {
-      EXPECT_EQ(n.violated, 0) << kCaseNames[v] << ": " << n.first;
-      EXPECT_EQ(n.worse, 0) << kCaseNames[v];
-    }
+    // Within 1 mm and 10 mrad wherever ZNN exceeds 1 cm, and never a larger strain than ZNN's
+    // (beyond 1 mm), in every case.
+    EXPECT_EQ(n.violated, 0) << kCaseNames[v] << ": " << n.first;
+    EXPECT_EQ(n.worse, 0) << kCaseNames[v];
   }
   EXPECT_GT(total, 0);
 }

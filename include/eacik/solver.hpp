@@ -135,6 +135,8 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // Kinematics, task errors and the arms' task Jacobians at IK state theta, tau [s] into the
   // period: the tasks stage.
   void prepare(const JointVector& theta, Scalar tau, const Input& in, StepFlags& flags);
+  // The law's terms at the prepared state with law gain k [1/s], every joint free.
+  Terms law_terms(Scalar k) const;
   // Secondary input, law and limits at the prepared state for a step of h [s] and law gain k.
   void solve(const JointVector& theta, Scalar h, Scalar k, const Input& in, bool diagnose,
              JointVector& rate, StepFlags& flags);
@@ -149,6 +151,9 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   // inputs (RetreatTargets), inside the limits; returns the distance left, max over joints [rad]
   // or [m].
   Scalar retreat(const Input& in, Diagnostics& d);
+  // The retreat's joint rate corrected by the law's relative task (a law with kKeepsRelative), at
+  // the state step() prepared at theta_ for this period.
+  void keep_relative(JointVector& rate);
   // Whether the references and the torso held still since the last period (and remember them).
   bool still(const Input& in);
   void shape(Output& out, StepFlags& flags);
@@ -199,6 +204,10 @@ class DualArmIk final : public DualArmSolver<NB, NA, Scalar> {
   TorsoVector qb_;
   ArmVector q1_, q2_;
   JointVector u_, rate_, theta_start_, lo_, hi_, correction_;
+  // The joints free (1) or held (0) in the retreat's relative correction, for a law that keeps
+  // the relative pose (kKeepsRelative); nothing for the others.
+  struct NoMask {};
+  std::conditional_t<keeps_relative<Law>::value, JointVector, NoMask> retreat_free_;
   // Where a retreat goes: the configurations that tracked (keyed by the references and the torso).
   RetreatTargets<kJoints, NB, Scalar> retreat_targets_;
   // The last period's inputs, for still().
@@ -306,6 +315,14 @@ struct DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Evaluation {
   }
   // The part of the last solve's rate that scales with the task rate.
   void task_part(JointVector& task) { ik.law_.task_part(terms, task); }
+  // Whether the last solve's held joints left the law's first task short of rank.
+  bool short_of_rank() const {
+    if constexpr (reports_short_rank<LawImpl>::value) {
+      return ik.law_.short_of_rank();
+    } else {
+      return false;
+    }
+  }
 };
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
@@ -371,6 +388,7 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
   for (JointVector* v : {&u_, &rate_, &theta_start_, &lo_, &hi_, &correction_, &factored_free_}) {
     v->setZero(n_);
   }
+  if constexpr (keeps_relative<Law>::value) retreat_free_.setOnes(n_);
   theta_ = JointVector::Zero(n_).cwiseMax(lower).cwiseMin(upper);
   dev_c_.setZero(n_);
   theta_dot_c_.setZero(n_);
@@ -559,21 +577,29 @@ void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::prepare(const Joi
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
           template <int, typename> class Integration>
+typename DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::Terms
+DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::law_terms(Scalar k) const {
+  Terms t;
+  t.task = &task_;
+  t.jacobian = {&J1_[0], &J1_[1]};
+  t.free_jacobian = t.jacobian;
+  t.motion = &a_;
+  t.inverses = &inverses_;
+  if constexpr (reads_poses<Law>::value) t.poses = &poses_;
+  t.gain = k;
+  t.na = na_;
+  return t;
+}
+
+template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
+          template <int, typename> class Integration>
 void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::solve(const JointVector& theta,
                                                                      Scalar h, Scalar k,
                                                                      const Input& in, bool diagnose,
                                                                      JointVector& rate,
                                                                      StepFlags& flags) {
-  Evaluation e{*this, theta, in, Terms{}};
-  e.terms.task = &task_;
-  e.terms.jacobian = {&J1_[0], &J1_[1]};
-  e.terms.free_jacobian = e.terms.jacobian;
-  e.terms.motion = &a_;
-  e.terms.inverses = &inverses_;
-  if constexpr (reads_poses<Law>::value) e.terms.poses = &poses_;
-  e.terms.gain = k;
+  Evaluation e{*this, theta, in, law_terms(k)};
   e.terms.diagnose = diagnose;
-  e.terms.na = na_;
   saturation_report_ = solve_within_limits(params_.limits.saturate_in_solve, limits_, saturation_,
                                            theta, h, e, lo_, hi_, rate, flags);
   flags.damped = flags.damped || law_report_.damped;
@@ -675,19 +701,8 @@ Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(const I
   // A law that holds the hands' relative pose (SyncLaw) corrects the joint-space retreat with its
   // relative task, at the state of the period's start.
   const auto correct = [&](JointVector& rate) {
-    if constexpr (keeps_relative<LawImpl, Terms, JointVector>::value) {
-      if (!params_.recovery.keep_relative) return;
-      prepare(theta_, Scalar(0), in, d.flags);
-      Terms t;
-      t.task = &task_;
-      t.jacobian = {&J1_[0], &J1_[1]};
-      t.free_jacobian = t.jacobian;
-      t.motion = &a_;
-      t.poses = &poses_;
-      t.gain = gain_fixed_;
-      t.na = na_;
-      correction_ = rate;
-      law_.keep_relative(t, correction_, rate);
+    if constexpr (keeps_relative<Law>::value) {
+      if (params_.recovery.keep_relative) keep_relative(rate);
     } else {
       (void)rate;
     }
@@ -698,6 +713,46 @@ Scalar DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::retreat(const I
         secondary_.offset(q, t, v);
       },
       correct, theta_, rate_, lo_, d.flags);
+}
+
+template <int NB, int NA, typename Law, typename Orientation, typename Scalar,
+          template <int, typename> class Integration>
+void DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::keep_relative(JointVector& rate) {
+  if constexpr (keeps_relative<Law>::value) {
+    // v (the joint-space retreat) corrected with every joint free; a joint the correction would
+    // carry across a position limit within the period is then held at that bound and the others
+    // correct again: the clamp after it would stop that joint alone, and the relative pose with it.
+    const Scalar dt = Scalar(params_.dt);
+    Terms t = law_terms(gain_fixed_);
+    correction_ = rate;
+    law_.keep_relative(t, correction_, rate);
+    retreat_free_.setOnes();
+    for (int pass = 0; pass < n_; ++pass) {
+      bool held = false;
+      for (int i = 0; i < n_; ++i) {
+        if (retreat_free_[i] == Scalar(0)) continue;
+        const Scalar hi = (limits_.upper()[i] - theta_[i]) / dt;
+        const Scalar lo = (limits_.lower()[i] - theta_[i]) / dt;
+        if (rate[i] > hi) {
+          correction_[i] = std::max(hi, Scalar(0));
+        } else if (rate[i] < lo) {
+          correction_[i] = std::min(lo, Scalar(0));
+        } else {
+          continue;
+        }
+        retreat_free_[i] = 0;
+        held = true;
+      }
+      if (!held) return;
+      for (int k = 0; k < 2; ++k) {
+        poses_.free[k] = poses_.geometric[k] * t.arm(retreat_free_, k).asDiagonal();
+      }
+      t.free = &retreat_free_;
+      law_.keep_relative(t, correction_, rate);
+    }
+  } else {
+    (void)rate;
+  }
 }
 
 template <int NB, int NA, typename Law, typename Orientation, typename Scalar,

@@ -45,14 +45,21 @@ struct NoHandPoses {};
 template <typename L, int NA, typename Scalar>
 using HandPosesFor = std::conditional_t<reads_poses<L>::value, HandPoses<NA, Scalar>, NoHandPoses>;
 
-/// Whether a law's workspace I can correct a joint rate so that the hands' relative pose is held
-/// (I::keep_relative(terms, v, rate); SyncLaw), for the retreat out of a limit trap.
-template <typename I, typename T, typename V, typename = void>
+/// Whether law L's workspace can correct a joint rate so that the hands' relative pose is held
+/// (L::kKeepsRelative; then L::Impl::keep_relative(terms, v, rate), as SyncLaw), for the retreat
+/// out of a limit trap.
+template <typename L, typename = void>
 struct keeps_relative : std::false_type {};
-template <typename I, typename T, typename V>
-struct keeps_relative<I, T, V,
-                      std::void_t<decltype(std::declval<I&>().keep_relative(
-                          std::declval<const T&>(), std::declval<const V&>(), std::declval<V&>()))>>
+template <typename L>
+struct keeps_relative<L, std::void_t<decltype(L::kKeepsRelative)>>
+    : std::bool_constant<L::kKeepsRelative> {};
+
+/// Whether a law's workspace I says when held joints left its first task short of rank
+/// (I::short_of_rank(); SyncLaw), so that the limit-aware solve holds fewer.
+template <typename I, typename = void>
+struct reports_short_rank : std::false_type {};
+template <typename I>
+struct reports_short_rank<I, std::void_t<decltype(std::declval<const I&>().short_of_rank())>>
     : std::true_type {};
 
 /// Whether the limit-aware solve holds a joint outside its box at every task scale first, for law

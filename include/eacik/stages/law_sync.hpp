@@ -56,6 +56,7 @@ struct SyncLaw {
   static constexpr bool kRankSignals = false;    ///< no rank-loss sub-steps
   static constexpr bool kPoses = true;           ///< reads HandPoses (the relative pose)
   static constexpr bool kHoldStuckFirst = true;  ///< SaturatedSolve's stuck_first
+  static constexpr bool kKeepsRelative = true;   ///< Impl::keep_relative corrects the retreat
 
   template <int NA, typename Scalar>
   class Impl {
@@ -109,6 +110,10 @@ struct SyncLaw {
       Scalar mu_r = 0, eig_r = 0;
       damped_inverse(A, Gr_, mu_r, eig_r);
       const Vector6 xr = Gr_ * (relative - rel_done);
+      // Held joints that leave the relative task damped more than with every joint free would
+      // break the priority: the limit-aware solve holds fewer (short_of_rank()).
+      if (!t.free) free_damping_ = mu_r;
+      short_ = t.free != nullptr && mu_r > free_damping_;
       // Near rank loss of the relative task (the arms stretched out together, or too few joints
       // free), the mean task fades out: pushed on there, it would carry the arms into the
       // configuration where the relative pose can no longer be held. Full below sigma_g =
@@ -136,6 +141,10 @@ struct SyncLaw {
       // of the arms too.
       r.damped = r.damping > Scalar(0);
     }
+
+    /// Whether the last solve's held joints left the relative task short of rank (damped more
+    /// than with every joint free): the limit-aware solve then holds fewer.
+    bool short_of_rank() const { return short_; }
 
     /// rate = v corrected by the relative task alone: v + Jr^T Gr (relative - Jr v), every joint
     /// free (the strict solve without the mean task). The retreat out of a limit trap moves the
@@ -289,6 +298,8 @@ struct SyncLaw {
     }
 
     SyncParams p_;
+    Scalar free_damping_ = 0;  // mu_r^2 of the relative task with every joint free
+    bool short_ = false;       // the last solve's held joints left it short of rank
     // Relative (free columns; all columns, filled only while joints are held), mean, and mean in
     // the relative's null space.
     TaskMatrix Jr_, Jf_, Jm_, Jn_;

@@ -15,6 +15,19 @@
 
 namespace eacik {
 
+namespace detail {
+// Whether the last eval.solve() left the first task short of rank where every joint free does
+// not (eval.short_of_rank(); false for an evaluation without it).
+template <typename Eval>
+auto short_of_rank(const Eval& e, int) -> decltype(bool(e.short_of_rank())) {
+  return e.short_of_rank();
+}
+template <typename Eval>
+bool short_of_rank(const Eval&, long) {
+  return false;
+}
+}  // namespace detail
+
 /// Limits beyond the URDF's.
 struct LimitParams {
   /// Cap on every joint's speed [rad/s] or [m/s], on top of the URDF's velocity limits (a
@@ -166,8 +179,14 @@ class JointLimits {
 /// scaled (its direction kept) by the largest factor that fits. Joints are grouped by task: one
 /// group for a law that couples the arms (EAC-IK's reduced system), one per arm for laws that
 /// solve the arms apart (ZNN, DLS with the torso given), each with its own scaling. At most one
-/// pass per joint, no allocation, deterministic. Released joints come back at the next
-/// evaluation, which starts with every joint free.
+/// pass per joint (and one more solve where a hold leaves the law's first task short of rank),
+/// no allocation, deterministic. Released joints come back at the next evaluation, which starts
+/// with every joint free. With `stuck_first` (the relative-first law, whose relative task must
+/// hold), three rules more: a joint outside its box at every task scale is held first; only a
+/// set that fits at some scale can be the best one, and where none does, the joints held at a
+/// position bound stay held and those at a speed bound come back; and a hold after which the
+/// evaluation reports its first task short of rank (eval.short_of_rank()) ends the search as
+/// too few free joints do.
 template <int NJ, typename Scalar>
 class SaturatedSolve {
  public:
@@ -205,10 +224,33 @@ class SaturatedSolve {
     fixed_.setZero();
     std::array<Scalar, 2> scale{{1, 1}}, best{{-1, -1}};
     std::array<bool, 2> done{{false, false}};
+    std::array<bool, 2> have_feasible{{false, false}};
     // Whether the best scale of a group was set by a position bound of its critical joint.
     std::array<bool, 2> best_at_position{{false, false}};
+    // No free set of group g reaches the task: the best one found, with its scale. With
+    // stuck_first_, where no set fits at any scale, the joints held at a position bound stay held
+    // (a clamp after the solve would move them apart from the rest) and those held at a speed
+    // bound come back, to the uniform speed scaling after the solve (it keeps the direction).
+    const auto give_up = [&](int g) {
+      const int b = begin_[g], m = end_[g] - begin_[g];
+      if (stuck_first_ && !have_feasible[g]) {
+        for (int i = b; i < end_[g]; ++i) {
+          if (free_[i] == Scalar(0) && std::abs(fixed_[i]) >= speed_[i]) {
+            free_[i] = 1;
+            fixed_[i] = 0;
+          }
+        }
+        scale[g] = 0;
+      } else {
+        free_.segment(b, m) = best_free_.segment(b, m);
+        fixed_.segment(b, m) = best_fixed_.segment(b, m);
+        scale[g] = best[g];
+      }
+      done[g] = true;
+    };
     for (int pass = 0; pass < n; ++pass) {
       bool again = false;
+      std::array<bool, 2> held_now{{false, false}};  // a joint of the group held in this pass
       bool have_task = false;
       for (int g = 0; g < groups_; ++g) {
         if (done[g]) continue;
@@ -283,7 +325,14 @@ class SaturatedSolve {
         const bool up =
             critical >= 0 && (rate[critical] > hi[critical] ||
                               (rate[critical] >= lo[critical] && task_[critical] > Scalar(0)));
-        if (fit > best[g]) {
+        // With stuck_first_, only a set that fits at some scale in [0, 1] may be the best: the
+        // rate of one outside its box at every scale would be clamped joint by joint after the
+        // solve, and the law's first task with it.
+        const bool feasible = !(s_min > s_max || !(s_max >= Scalar(0)) || s_min > Scalar(1));
+        const bool record =
+            stuck_first_ ? feasible && (fit > best[g] || !have_feasible[g]) : fit > best[g];
+        if (feasible) have_feasible[g] = true;
+        if (record) {
           best[g] = fit;
           // A position bound where the box edge is inside the speed limit, (limit - theta)/h.
           best_at_position[g] =
@@ -302,20 +351,22 @@ class SaturatedSolve {
         fixed_[critical] = up ? hi[critical] : lo[critical];
         int left = 0;
         for (int i = begin_[g]; i < end_[g]; ++i) left += free_[i] != Scalar(0) ? 1 : 0;
-        if (left < rows_) {
-          // No free set reaches the task: the best one found, with its scale.
-          free_.segment(begin_[g], end_[g] - begin_[g]) =
-              best_free_.segment(begin_[g], end_[g] - begin_[g]);
-          fixed_.segment(begin_[g], end_[g] - begin_[g]) =
-              best_fixed_.segment(begin_[g], end_[g] - begin_[g]);
-          scale[g] = best[g];
-          done[g] = true;
-        }
+        if (left < rows_) give_up(g);
+        held_now[g] = true;
         again = true;
       }
       if (!again) break;
       eval.solve(&free_, &fixed_, rate);
       if (!detail::all_finite(rate)) return report;
+      if (stuck_first_ && detail::short_of_rank(eval, 0)) {
+        // The joint held last left the first task short of rank (a law with a task that must
+        // hold, SyncLaw's relative one): as when too few joints are free.
+        for (int g = 0; g < groups_; ++g) {
+          if (held_now[g] && !done[g]) give_up(g);
+        }
+        eval.solve(&free_, &fixed_, rate);
+        if (!detail::all_finite(rate)) return report;
+      }
       if (scale[0] < Scalar(1) || (groups_ == 2 && scale[1] < Scalar(1))) {
         eval.task_part(task_);
         for (int g = 0; g < groups_; ++g) {

@@ -7,7 +7,9 @@
 // are ones a remembered configuration tracked (so reachable), the arm retreats in joint
 // space toward the configuration that tracked the references now commanded, when they were held
 // still before (RetreatTargets; else the last configuration that tracked any, else the posture
-// target), then the task resumes from there. One retreat per still target: the next needs
+// target), then the task resumes from there. With the relative-first law the joint-space motion
+// is corrected by the relative task, so that the hands' relative pose is held on the way
+// (`keep_relative`). One retreat per still target: the next needs
 // the references or the torso to move first, so that an unreachable target held still gives one
 // retreat, not a cycle of them.
 #pragma once
