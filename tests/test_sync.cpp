@@ -2,7 +2,8 @@
 // can be tracked it is ZNN; where they cannot (a held object carried out of reach, sideways into
 // the joint limits, shaken faster than the joints can follow, or against a torso motion), the
 // strict priority keeps the held object within 1 mm and 10 mrad wherever ZNN lets it strain more
-// than 1 cm.
+// than 1 cm, on these robots (seeds 1-24; on further seeds, carried out of reach or sideways, not
+// everywhere: docs/results.md, "A held object").
 #include <gtest/gtest.h>
 
 #include "../examples/common/held_object.hpp"
