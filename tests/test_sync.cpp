@@ -152,6 +152,35 @@ TEST(SyncLaw, IsZnnWhereBothHandsCanBeTracked) {
   }
 }
 
+// The law's tasks carry the reference motion (SyncLaw::kOwnFeedforward), so the per-arm
+// feedforward of the secondary input is not added for it: the strict priority's commands are the
+// same, bit for bit, with secondary.feedforward on and off, on a case where the limits bind (the
+// right arm pushed sideways into its limits). For ZNN the same switch changes the commands.
+TEST(SyncLaw, TheTasksCarryTheReferenceMotion) {
+  const std::uint64_t seed = 3;
+  const GeneratedRobot r(eacik_test::random_robot_spec(seed));
+  const HeldCase c = make_case(r, seed, 1);
+  eacik::SolverParams on = sync_params(), off = sync_params();
+  off.secondary.feedforward = false;
+  const auto a = run_case<Sync>(r, c, on);
+  const auto b = run_case<Sync>(r, c, off);
+  ASSERT_TRUE(a.finite && b.finite);
+  ASSERT_EQ(a.series.size(), b.series.size());
+  long limited = 0;
+  for (const auto& f : a.phases) limited += f.limited;
+  EXPECT_GT(limited, 0);
+  for (std::size_t t = 0; t < a.series.size(); ++t) {
+    ASSERT_EQ(a.series[t], b.series[t]) << "t " << t * 1e-3;
+  }
+  const auto za = run_case<Znn>(r, c, on);
+  const auto zb = run_case<Znn>(r, c, off);
+  bool differ = false;
+  for (std::size_t t = 0; t < za.series.size() && t < zb.series.size(); ++t) {
+    differ = differ || za.series[t] != zb.series[t];
+  }
+  EXPECT_TRUE(differ);
+}
+
 // The retreat out of a limit trap with the relative pose kept (recovery.keep_relative, the
 // default), on random robots carried out of reach and against the torso, the cases whose targets,
 // held still, start retreats. Every retreat strains the object less than the same retreat in
@@ -215,7 +244,8 @@ struct PriorityCount {
 };
 
 // The priority over random robots and the four cases: within 1 mm and 10 mrad wherever ZNN's strain
-// exceeds 1 cm; limits and finiteness throughout.
+// exceeds 1 cm; limits and finiteness throughout. (With the per-arm feedforward in u, robots 33,
+// 50, 79 and 92 strained the object by up to 33 mm: EACIK_EPISODES=72 EACIK_EPISODE_SEED=25.)
 TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
   std::array<PriorityCount, 4> count;

@@ -364,8 +364,10 @@ DualArmIk<NB, NA, Law, Orientation, Scalar, Integration>::DualArmIk(const Model&
       }
     }
   }
-  secondary_ = SecondaryStage<NA, Scalar>(params_.secondary, na_[0], na_[1], lower, upper,
-                                          std::move(continuous));
+  SecondaryParams secondary = params_.secondary;
+  if constexpr (owns_feedforward<Law>::value) secondary.feedforward = false;
+  secondary_ =
+      SecondaryStage<NA, Scalar>(secondary, na_[0], na_[1], lower, upper, std::move(continuous));
   for (int a = 0; a < 2; ++a) {
     tip_[a] = kin_.make_tip(a);
     J_[a] = tip_[a].jacobian;

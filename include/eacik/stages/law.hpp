@@ -70,6 +70,16 @@ template <typename L>
 struct holds_stuck_first<L, std::void_t<decltype(L::kHoldStuckFirst)>>
     : std::bool_constant<L::kHoldStuckFirst> {};
 
+/// Whether law L's tasks carry the reference motion themselves (L::kOwnFeedforward; SyncLaw), so
+/// that the secondary input's per-arm feedforward is left out for it: added to u, it would lie in
+/// the part of the rate that does not scale with the task, which the limit-aware solve cannot
+/// make give way.
+template <typename L, typename = void>
+struct owns_feedforward : std::false_type {};
+template <typename L>
+struct owns_feedforward<L, std::void_t<decltype(L::kOwnFeedforward)>>
+    : std::bool_constant<L::kOwnFeedforward> {};
+
 /// The terms of one evaluation, for arms of NA joints each (Dynamic allowed).
 template <int NA, typename Scalar>
 struct LawTerms {

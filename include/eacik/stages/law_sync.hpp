@@ -57,6 +57,11 @@ struct SyncLaw {
   static constexpr bool kPoses = true;           ///< reads HandPoses (the relative pose)
   static constexpr bool kHoldStuckFirst = true;  ///< SaturatedSolve's stuck_first
   static constexpr bool kKeepsRelative = true;   ///< Impl::keep_relative corrects the retreat
+  /// Both tasks carry the reference motion (the mean task a_k, the relative task the references'
+  /// relative twist), so u gets no per-arm feedforward: there it would not give way where the
+  /// limits make the mean task give way, and it pushed the joints out of their box at every
+  /// task scale, the relative task with them.
+  static constexpr bool kOwnFeedforward = true;
 
   template <int NA, typename Scalar>
   class Impl {

@@ -18,7 +18,9 @@ namespace eacik {
 
 /// Secondary objectives and the feedforward of the reference motion.
 struct SecondaryParams {
-  bool feedforward = true;    ///< u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper)
+  /// u += blkdiag(J11+, J12+)(Yr' - J2 thb') (not in the paper; not for SyncLaw, whose tasks
+  /// carry the reference motion)
+  bool feedforward = true;
   double arm_damping = 1e-3;  ///< damping lambda of the per-arm J1k+ of u and its projector [-]
   double posture_gain = 2.0;  ///< k_p of k_p (pi/range_i)^2 (q* - q)_i, projected [1/s]; 0 = off
   double limit_avoidance_gain = 0.0;  ///< k_l of -k_l grad H(q), projected [rad/s]; 0 = off
