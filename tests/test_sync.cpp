@@ -243,9 +243,41 @@ struct PriorityCount {
   std::string first;   // the first violation
 };
 
+// Runs case v of robot `seed` with the strict priority and ZNN and adds it to n.
+void count_case(std::uint64_t seed, int v, const GeneratedRobot& r, PriorityCount& n) {
+  const HeldCase c = make_case(r, seed, v);
+  const auto sync = run_case<Sync>(r, c, sync_params());
+  const auto znn = run_case<Znn>(r, c, eacik::SolverParams{});
+  ASSERT_TRUE(sync.finite) << "seed " << seed << " " << c.name;
+  EXPECT_LE(sync.max_violation, 0.0) << "seed " << seed << " " << c.name;
+  EXPECT_LE(sync.max_speed_ratio, 1 + 1e-8) << "seed " << seed << " " << c.name;
+  ++n.episodes;
+  double sync_worst = 0, znn_worst = 0;
+  for (const auto& e : sync.series) sync_worst = std::max(sync_worst, e[0]);
+  for (const auto& e : znn.series) znn_worst = std::max(znn_worst, e[0]);
+  n.worse += sync_worst > std::max(znn_worst, 1e-3);
+  for (std::size_t t = 0; t < sync.series.size() && t < znn.series.size(); ++t) {
+    if (!(znn.series[t][0] > 1e-2)) continue;
+    ++n.periods;
+    n.worst_p = std::max(n.worst_p, sync.series[t][0]);
+    n.worst_a = std::max(n.worst_a, sync.series[t][1]);
+    if (sync.series[t][0] > 1e-3 || sync.series[t][1] > 1e-2) {
+      if (std::getenv("SYNC_TRACE")) {
+        std::cout << "seed " << seed << " " << c.name << " t " << t * 1e-3 << " "
+                  << sync.series[t][0] << " " << sync.series[t][1] << "\n";
+      }
+      if (n.violated++ == 0) {
+        n.first = "seed " + std::to_string(seed) + " at t = " + std::to_string(t * 1e-3) +
+                  " s: " + std::to_string(sync.series[t][0]) + " m, " +
+                  std::to_string(sync.series[t][1]) + " rad\n" + eacik_test::describe(r.spec);
+      }
+    }
+  }
+}
+
 // The priority over random robots and the four cases: within 1 mm and 10 mrad wherever ZNN's strain
-// exceeds 1 cm; limits and finiteness throughout. (With the per-arm feedforward in u, robots 33,
-// 50, 79 and 92 strained the object by up to 33 mm: EACIK_EPISODES=72 EACIK_EPISODE_SEED=25.)
+// exceeds 1 cm; limits and finiteness throughout. Robots 25-192 on demand:
+// EACIK_EPISODES=72 EACIK_EPISODE_SEED=25, EACIK_EPISODES=96 EACIK_EPISODE_SEED=97.
 TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
   const eacik_test::SeedRange seeds = eacik_test::seed_range(1, 24);
   std::array<PriorityCount, 4> count;
@@ -255,36 +287,8 @@ TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
     const GeneratedRobot r(eacik_test::random_robot_spec(seed));
     for (int v = 0; v < 4; ++v) {
       if (v == 3 && r.kin.nb() == 0) continue;
-      const HeldCase c = make_case(r, seed, v);
-      const auto sync = run_case<Sync>(r, c, sync_params());
-      const auto znn = run_case<Znn>(r, c, eacik::SolverParams{});
-      ASSERT_TRUE(sync.finite) << "seed " << seed << " " << c.name;
-      EXPECT_LE(sync.max_violation, 0.0) << "seed " << seed << " " << c.name;
-      EXPECT_LE(sync.max_speed_ratio, 1 + 1e-8) << "seed " << seed << " " << c.name;
+      count_case(seed, v, r, count[v]);
       ++total;
-      PriorityCount& n = count[v];
-      ++n.episodes;
-      double sync_worst = 0, znn_worst = 0;
-      for (const auto& e : sync.series) sync_worst = std::max(sync_worst, e[0]);
-      for (const auto& e : znn.series) znn_worst = std::max(znn_worst, e[0]);
-      n.worse += sync_worst > std::max(znn_worst, 1e-3);
-      for (std::size_t t = 0; t < sync.series.size() && t < znn.series.size(); ++t) {
-        if (!(znn.series[t][0] > 1e-2)) continue;
-        ++n.periods;
-        n.worst_p = std::max(n.worst_p, sync.series[t][0]);
-        n.worst_a = std::max(n.worst_a, sync.series[t][1]);
-        if (sync.series[t][0] > 1e-3 || sync.series[t][1] > 1e-2) {
-          if (std::getenv("SYNC_TRACE")) {
-            std::cout << "seed " << seed << " " << c.name << " t " << t * 1e-3 << " "
-                      << sync.series[t][0] << " " << sync.series[t][1] << "\n";
-          }
-          if (n.violated++ == 0) {
-            n.first = "seed " + std::to_string(seed) + " at t = " + std::to_string(t * 1e-3) +
-                      " s: " + std::to_string(sync.series[t][0]) + " m, " +
-                      std::to_string(sync.series[t][1]) + " rad\n" + eacik_test::describe(r.spec);
-          }
-        }
-      }
     }
   }
   for (int v = 0; v < 4; ++v) {
@@ -300,6 +304,23 @@ TEST(SyncLaw, StrictPriorityHoldsTheObjectWhereZnnStrainsIt) {
     EXPECT_EQ(n.worse, 0) << kCaseNames[v];
   }
   EXPECT_GT(total, 0);
+}
+
+// The four episodes of robots 25-96 that failed while u carried the per-arm feedforward (robots
+// 50 and 79 sideways, 33 and 92 out of reach: up to 33 mm / 47 mrad), in every ctest run.
+TEST(SyncLaw, StrictPriorityHoldsWhereTheFeedforwardBrokeIt) {
+  PriorityCount n;
+  for (const auto& [seed, v] : {std::pair<std::uint64_t, int>{50, 1}, {79, 1}, {33, 0}, {92, 0}}) {
+    const GeneratedRobot r(eacik_test::random_robot_spec(seed));
+    count_case(seed, v, r, n);
+  }
+  std::cout << "[ priority ] robots 50, 79, 33, 92 | periods with ZNN strain > 1 cm " << n.periods
+            << " | strict over 1 mm / 10 mrad " << n.violated << " | worst " << n.worst_p << " m / "
+            << n.worst_a << " rad\n";
+  EXPECT_EQ(n.episodes, 4);
+  EXPECT_GT(n.periods, 0);
+  EXPECT_EQ(n.violated, 0) << n.first;
+  EXPECT_EQ(n.worse, 0);
 }
 
 }  // namespace
